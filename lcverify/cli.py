@@ -1,8 +1,10 @@
-"""Command line: ``lcverify list | run | check | report``.
+"""Command line: ``lcverify list | run | check | compare | sweep | report``.
 
 ``run`` writes DIR/observables.csv and DIR/run.json; ``check`` prints one verdict per check
-(``--json``: one JSON object per line) and exits 0 only when every check passed; bad input
-exits 2 with a message naming what was wrong.
+(``--json``: one JSON object per line) and exits 0 only when every check passed; ``compare``
+exits 0 when every observable is within its band of the first directory's, 1 otherwise;
+``sweep`` exits 0 when every point ran (its verdicts are in OUT/sweep.csv), 1 when a point
+raised. Bad input exits 2 with a one-line message naming what was wrong (file and field).
 """
 
 from __future__ import annotations
@@ -66,6 +68,18 @@ def _stored(args):
     return scene, run
 
 
+def _lacking(where, scene, run, exc) -> SettingError:
+    """What a scene's checks missed in stored results, and the files it was looked for in."""
+    name = exc.name if isinstance(exc, AttributeError) else (exc.args[0] if exc.args else None)
+    if isinstance(exc, (KeyError, AttributeError)) and isinstance(name, str):
+        files = ["observables.csv", *(f"tables/{t}.csv" for t in sorted(run.tables)), "run.json 'parameters'"]
+        return SettingError(
+            f"{where}: the results lack what scene {scene.name!r} judges: field {name!r} is in none of "
+            + ", ".join(files)
+        )
+    return SettingError(f"{where}: the results lack what scene {scene.name!r} judges ({exc!r})")
+
+
 def cmd_check(args) -> int:
     scene, run = _stored(args) if args.from_dir else _run(args)
     if args.out and not args.from_dir:
@@ -73,8 +87,7 @@ def cmd_check(args) -> int:
     try:
         verdicts = scene.checks(run)
     except (KeyError, IndexError, AttributeError, TypeError) as exc:
-        where = args.from_dir or "the run"
-        raise SettingError(f"{where}: the results lack what scene {scene.name!r} judges ({exc!r})") from None
+        raise _lacking(args.from_dir or "the run", scene, run, exc) from None
     for v in verdicts:
         if args.json:
             print(
@@ -102,6 +115,46 @@ def cmd_check(args) -> int:
         file=sys.stderr,
     )
     return 0 if failed == 0 and verdicts else 1
+
+
+def cmd_compare(args) -> int:
+    from lcverify import compare as cmp
+    from lcverify.report import markdown_table
+
+    c = cmp.compare(args.dirs, cmp.parse_tolerances(args.tolerance))
+    md = cmp.write_outputs(args.out, c, figures=not args.no_figures)
+    levels = sorted({r.level for r in c.runs})
+    if len(levels) > 1:
+        print(
+            f"note: levels {levels} differ; observables of a scene's finest rung differ by design",
+            file=sys.stderr,
+        )
+    if args.json:
+        for d in c.diffs:
+            print(json.dumps(d.as_dict()))
+    else:
+        print(markdown_table(cmp.difference_table(c.diffs)))
+    print(
+        f"{c.scene.name}: {len(c.diffs) - len(c.beyond)} of {len(c.diffs)} within their bands; wrote {md}",
+        file=sys.stderr,
+    )
+    return 1 if c.beyond else 0
+
+
+def cmd_sweep(args) -> int:
+    import pandas as pd
+
+    from lcverify import sweep as sw
+    from lcverify.report import markdown_table
+
+    table, errors = sw.sweep(
+        args.scene, sw.parse_grid(args.set), args.level, args.workers, args.out, say=_progress(args.quiet)
+    )
+    rows = pd.read_csv(table)
+    shown = [c for c in rows.columns if not c.startswith("check: ") and " (t = " not in c]
+    print(markdown_table(rows[shown]))
+    print(f"wrote {table}", file=sys.stderr)
+    return 1 if errors else 0
 
 
 def cmd_report(args) -> int:
@@ -140,6 +193,31 @@ def build_parser() -> argparse.ArgumentParser:
                 "instead of running the scene",
             )
         q.set_defaults(func=func)
+    c = sub.add_parser("compare", help="compare stored results of one scene against the first directory")
+    c.add_argument("dirs", nargs="+", metavar="DIR", help="result directories (run.json, observables.csv)")
+    c.add_argument(
+        "--out", default="compare-out", help="where compare.md and figures/ go (default compare-out)"
+    )
+    c.add_argument("--json", action="store_true", help="one JSON object per observable and run")
+    c.add_argument("--no-figures", action="store_true", help="write compare.md only")
+    c.add_argument(
+        "--tolerance",
+        action="append",
+        default=[],
+        metavar="PATTERN=RTOL[:ATOL]",
+        help="band for the observables matching PATTERN (column or table:column, fnmatch)",
+    )
+    c.set_defaults(func=cmd_compare)
+    w = sub.add_parser("sweep", help="run a scene over the Cartesian product of settings")
+    w.add_argument("scene")
+    w.add_argument("--set", action="append", metavar="NAME=V1,V2,...", default=[])
+    w.add_argument("--level", type=int, default=None)
+    w.add_argument("--workers", type=int, default=None, help="worker processes (default min(2, CPUs))")
+    w.add_argument(
+        "--out", default="sweep-out", help="one folder per point and sweep.csv (default sweep-out)"
+    )
+    w.add_argument("--quiet", action="store_true")
+    w.set_defaults(func=cmd_sweep)
     r = sub.add_parser("report", help="run the quick suite and write the Markdown report")
     r.add_argument("--out", default="reports")
     r.add_argument("--level", type=int, default=None)

@@ -1,9 +1,11 @@
 """The Run record: observables over time, cost, provenance; and its files.
 
 A run directory holds ``observables.csv`` (one row per output time: a column ``t`` and one per
-observable), ``run.json`` (scene, level, parameters after ``--set``, cost, provenance) and,
-optionally, ``tables/NAME.csv`` (convergence ladders and other tidy tables). Files are written
-atomically (to a temporary name, then renamed), so a killed run never leaves half a file.
+observable), ``run.json`` (scene, level, parameters after ``--set``, cost, units, code,
+provenance) and, optionally, ``tables/NAME.csv`` (convergence ladders and other tidy tables) and
+field snapshots. Files are written atomically (to a temporary name, then renamed), so a killed
+run never leaves half a file. The format, for other codes to write: docs/results_format.md;
+reading it, as hostile input: :mod:`lcverify.results_format`.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from pathlib import Path
 import pandas as pd
 
 from lcverify import __version__
+from lcverify import results_format as rf
 
 
 @dataclass
@@ -39,6 +42,13 @@ class Cost:
 
 @dataclass
 class Run:
+    """One run of a scene: its observables over time, tables, cost and where it came from.
+
+    ``code`` names the implementation (name, version, commit, hardware; filled in on writing
+    when empty), ``units`` is always "nondimensional" (see docs/results_format.md) and
+    ``snapshots`` lists field files, ``{"t": time, "file": "fields/NAME.vtu"}``.
+    """
+
     scene: str
     level: int
     parameters: dict
@@ -46,73 +56,59 @@ class Run:
     cost: Cost = field(default_factory=Cost)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     provenance: dict = field(default_factory=dict)
+    code: dict = field(default_factory=dict)
+    units: str = rf.UNITS[0]
+    snapshots: list = field(default_factory=list)
 
     def write(self, out_dir: str | Path) -> Path:
         out = Path(out_dir)
         (out / "tables").mkdir(parents=True, exist_ok=True)
-        _atomic_write(out / "observables.csv", self.observables.to_csv(index=False))
+        atomic_write(out / "observables.csv", self.observables.to_csv(index=False))
         for name, table in self.tables.items():
-            _atomic_write(out / "tables" / f"{name}.csv", table.to_csv(index=False))
+            atomic_write(out / "tables" / f"{name}.csv", table.to_csv(index=False))
+        prov = self.provenance or provenance()
         meta = {
+            "format": rf.FORMAT,
             "scene": self.scene,
             "level": self.level,
+            "units": self.units,
             "parameters": _jsonable(self.parameters),
             "cost": _jsonable(self.cost.__dict__),
-            "provenance": self.provenance or provenance(),
+            "code": self.code or code_record(self.parameters, prov),
+            "provenance": prov,
             "tables": sorted(self.tables),
         }
-        _atomic_write(out / "run.json", json.dumps(meta, indent=2, sort_keys=True) + "\n")
+        if self.snapshots:
+            meta["snapshots"] = _jsonable(self.snapshots)
+        atomic_write(out / "run.json", json.dumps(meta, indent=2, sort_keys=True) + "\n")
         return out
 
 
 def read_run(run_dir: str | Path) -> Run:
-    """A Run from its files (observables.csv, run.json, tables/*.csv); parsed, never executed.
+    """A Run from its files (run.json, observables.csv, tables/*.csv); parsed, never executed.
 
-    Malformed, truncated or foreign files raise ValueError naming the file and the field.
+    Malformed, truncated, oversized or foreign files raise
+    :class:`~lcverify.results_format.ResultsError` (a ValueError) naming the file and the field.
     """
     d = Path(run_dir)
-    meta_path = d / "run.json"
-    try:
-        meta = json.loads(meta_path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{meta_path}: cannot read a run record ({exc})") from None
-    if not isinstance(meta, dict):
-        raise ValueError(f"{meta_path}: expected a JSON object, got {type(meta).__name__}")
-    for key, kind in (("scene", str), ("level", int), ("parameters", dict), ("cost", dict)):
-        if key not in meta:
-            raise ValueError(f"{meta_path}: missing field {key!r}")
-        if not isinstance(meta[key], kind):
-            raise ValueError(f"{meta_path}: field {key!r} must be {kind.__name__}, got {meta[key]!r:.60}")
-    try:
-        cost = Cost(**{k: v for k, v in meta["cost"].items() if k in Cost.__dataclass_fields__})
-    except TypeError as exc:
-        raise ValueError(f"{meta_path}: field 'cost' is malformed ({exc})") from None
-    names = meta.get("tables", [])
-    if not isinstance(names, list) or not all(isinstance(n, str) and n.isidentifier() for n in names):
-        raise ValueError(f"{meta_path}: field 'tables' must list plain table names")
-    tables = {name: _read_csv(d / "tables" / f"{name}.csv") for name in names}
-    observables = _read_csv(d / "observables.csv")
-    if "t" not in observables.columns:
-        raise ValueError(f"{d / 'observables.csv'}: missing column 't'")
+    meta = rf.validate_meta(d / "run.json", rf.read_json(d / "run.json"))
+    known = {k: v for k, v in meta["cost"].items() if k in Cost.__dataclass_fields__}
+    tables = {name: rf.read_csv(d / "tables" / f"{name}.csv") for name in meta["tables"]}
+    observables = rf.read_observables(d / "observables.csv")
+    for entry in meta["snapshots"]:
+        rf.check_file(d / entry["file"])
     return Run(
         meta["scene"],
         meta["level"],
         meta["parameters"],
         observables,
-        cost,
+        Cost(**known),
         tables,
-        meta.get("provenance", {}),
+        meta["provenance"],
+        meta["code"],
+        meta["units"],
+        meta["snapshots"],
     )
-
-
-def _read_csv(path: Path) -> pd.DataFrame:
-    try:
-        table = pd.read_csv(path)
-    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
-        raise ValueError(f"{path}: cannot read a CSV table ({exc})") from None
-    if table.empty:
-        raise ValueError(f"{path}: the table has no rows")
-    return table
 
 
 class Timer:
@@ -151,9 +147,42 @@ def provenance() -> dict:
         "scipy": scipy.__version__,
         "sympy": sympy.__version__,
         "scikit-fem": getattr(skfem, "__version__", "unknown"),
-        "machine": f"{platform.machine()} {os.cpu_count()} cores, {platform.system()}",
+        "machine": provenance_machine(),
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
+
+
+def code_record(parameters: dict, prov: dict) -> dict:
+    """Name, version, commit and hardware of the implementation a run used (its ``solver`` setting)."""
+    solver = str(parameters.get("solver", ""))
+    package = solver.split(":")[0].split(".")[0]
+    if package in ("", "reference_solver", "reference"):
+        name = "lcverify reference_solver" if package else "lcverify"
+        version, commit = __version__, prov.get("git_commit", "unknown")
+    else:
+        from importlib import metadata
+
+        name, commit = package, "unknown"
+        try:
+            version = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            version = "unknown"
+    return {"name": name, "version": version, "commit": commit, "hardware": hardware(prov)}
+
+
+def hardware(prov: dict | None = None) -> str:
+    """Machine, core count and CPU model (from /proc/cpuinfo where there is one)."""
+    machine = (prov or {}).get("machine") or provenance_machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
+            model = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), "")
+    except OSError:
+        model = platform.processor()
+    return f"{machine}; {model}" if model else machine
+
+
+def provenance_machine() -> str:
+    return f"{platform.machine()} {os.cpu_count()} cores, {platform.system()}"
 
 
 def git_commit() -> str:
@@ -191,7 +220,8 @@ def _jsonable(obj):
     return obj
 
 
-def _atomic_write(path: Path, text: str) -> None:
+def atomic_write(path: Path, text: str) -> None:
+    """Write ``text`` to a temporary name beside ``path``, then rename it over ``path``."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "w") as fh:
@@ -201,3 +231,6 @@ def _atomic_write(path: Path, text: str) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+_atomic_write = atomic_write  # the earlier, private name
