@@ -84,14 +84,19 @@ class ScalarResult:
 
 @dataclass(frozen=True)
 class CoupledProblem:
-    """The model's equations (modules ``flow``, ``phase``) with manufactured sources on a rectangle.
+    """The model's equations (modules ``flow``, ``phase``, ``nematic``) with manufactured sources
+    on a rectangle.
 
-    ``exact``, ``exact_gradient`` and ``sources`` map field names (v, p, phi, mu) to callables
-    of (x0, x1, t); for v a pair (components) and for its gradient a pair of pairs
-    ``[[d0 v0, d1 v0], [d0 v1, d1 v1]]``. Every field is Dirichlet on the boundary except on the
-    axis (axisymmetric, x0 = 0: only v_r = 0) and p, which is fixed at one point. Time: BDF1 or
-    BDF2 with constant dt from t0 (BDF2 starts from the exact solution at t0 and t0 + dt).
-    Errors at t_end: L2 and H1 (seminorm) of v, phi, mu; L2 of p with its mean removed.
+    ``exact``, ``exact_gradient`` and ``sources`` map field names (v, p, phi, mu, Q, H) to
+    callables of (x0, x1, t); for v a pair (components) and for its gradient a pair of pairs
+    ``[[d0 v0, d1 v0], [d0 v1, d1 v1]]``; for Q and H (exact) the triple of reduced-frame
+    components (Q_xx, Q_xy, Q_yy or Q_rr, Q_rz, Q_zz) and for their sources the 3x3 tensor in
+    the reduced frame. H is solved for (eq. 12 as an auxiliary field) when flow and Q are.
+    Every field is Dirichlet on the boundary except on the axis (axisymmetric, x0 = 0: only the
+    components that vanish there, v_r, Q_rz and Q_rr - Q_thth) and p, which is fixed at one point.
+    Time: BDF1 or BDF2 with constant dt from t0 (BDF2 starts from the exact solution at t0 and t0 + dt).
+    Errors at t_end: L2 and H1 (seminorm) of v, phi, mu, Q, H (vectors and tensors: summed over
+    their reduced components); L2 of p with its mean removed.
     """
 
     geometry: str
@@ -107,6 +112,8 @@ class CoupledProblem:
     dt: float = 0.5
     t_end: float = 0.5
     t0: float = 0.0
+    prescribed: tuple = ()  # fields imposed from ``exact`` instead of solved for (e.g. phi, v)
+    anchoring: str = "homeotropic"
 
 
 @dataclass(frozen=True)
@@ -143,3 +150,42 @@ class RetractionProblem:
     domain_half: float = 4.0
     cells_per_eps: float = 2.0
     rtol: float = 1e-3
+
+
+@dataclass(frozen=True)
+class SaturnProblem:
+    """Q alone outside a sphere of radius a = 1 (axisymmetric, mirror symmetric about z = 0),
+    uniform far field q_e (e_z e_z - I/3) at rho = ``outer_radius``, homeotropic anchoring on the
+    sphere, strong (Dirichlet) or finite (Robin, W_s in units of L1 / a), relaxed by the gradient
+    flow d_t Q = Gamma H to a steady state. Units: a, L1, Gamma = 1; A = -(a/ell_c)^2 with the
+    coherence length ell_c = sqrt(L1/|A|), B = B_over_A A, C = C_over_A A.
+    """
+
+    radius_over_coherence: float
+    anchoring: str = "strong"  # "strong" | "finite"
+    W_s: float = 10.0
+    B_over_A: float = 6.0  # the paper's appendix ratios (A, B, C) = (-1, -6, 6) x 0.172 MJ/m^3 scale
+    C_over_A: float = -6.0
+    outer_radius: float = 8.0
+    cells_per_coherence: float = 2.0  # radial cells per ell_c near the sphere
+    ring_zone: float = 0.8  # rho in [1, 1 + ring_zone] is uniformly fine
+    theta_cells_per_coherence: float = 1.0  # polar cells per ell_c of arc on the sphere
+    tol: float = 1e-6  # steady when max |dQ/dt| < tol
+
+
+@dataclass(frozen=True)
+class SaturnResult:
+    r_ring: float  # ring radius / a (nan: no ring on the equator)
+    core_size: float  # width where |Q_zz - Q_rr| < q_e / 2 on the equator, / a
+    rings: int  # sign changes of Q_zz - Q_rr on the equator (1 for a Saturn ring)
+    F: float  # int (f_LdG - f_LdG(Q_e) + f_e) dV + surface energy, in L1 a
+    F_elastic: float
+    F_bulk: float
+    F_surface: float
+    F_initial: float  # F of the initial guess (the relaxation must lower it)
+    dofs: int
+    steps: int
+    newton_iterations: int
+    linear_solver: str
+    wall_seconds: float
+    profile: dict  # r, Q_rr, Q_zz, Q_thth along the equator

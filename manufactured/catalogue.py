@@ -116,18 +116,16 @@ def _coupled(geometry: str, study: str):
 
 
 for _geo, _short in (("planar", "planar"), ("axisymmetric", "axi")):
-    for _study, _suffix in (("space", ""), ("time", "-time")):
-        _ENTRIES.append(
-            Solution(
-                f"full-{_short}{_suffix}",
-                1,
-                _geo,
-                _study,
-                "phi, v (stream function), p, Q with axis parity; "
-                + ("1 + t/2 in time" if _study == "space" else "1 + sin(2t)/2 in time"),
-                fields=_coupled(_geo, _study),
-            )
+    _ENTRIES.append(
+        Solution(
+            f"full-{_short}",
+            1,
+            _geo,
+            "space",
+            "phi, v (stream function), p, Q with axis parity; 1 + t/2 in time",
+            fields=_coupled(_geo, "space"),
         )
+    )
 
 
 def _chns_time(geometry: str):
@@ -170,6 +168,76 @@ for _geo, _short in (("planar", "planar"), ("axisymmetric", "axi")):
             "time",
             "quadratic phi, mu (given), v; linear p; 1 + sin(2t)/2 in time",
             fields=_chns_time(_geo),
+        )
+    )
+
+
+def _nematic(geometry: str):
+    """Q and v of full-*, with a steady phi that enters the thresholding band (0.85, 0.95) while
+    the concentration (1 - phi)/2 stays >= 0.0375: phi = 0.4 + 0.525 cos(pi s^2/2) sin(pi w/2 + 1/3)
+    lies in [0.4, 0.925] on the unit square."""
+    s, w = (x, y)
+    full = _coupled(geometry, "space")
+    phi = sp.Rational(2, 5) + sp.Rational(21, 40) * sp.cos(pi * s**2 / 2) * sp.sin(
+        pi * w / 2 + sp.Rational(1, 3)
+    )
+    return Fields(phi=phi, v=full.v, Q=full.Q)
+
+
+for _geo, _short in (("planar", "planar"), ("axisymmetric", "axi")):
+    _ENTRIES.append(
+        Solution(
+            f"nematic-{_short}",
+            1,
+            _geo,
+            "space",
+            "Q of full-" + _short + "; v of full-" + _short + " and a steady phi in [0.4, 0.925] "
+            "(through the thresholding band), both prescribed",
+            fields=_nematic(_geo),
+        )
+    )
+
+
+def _quadratic_tensors():
+    """Q and H quadratic in (s, w) (in the P2 space) with the axis parity: Q_rz odd in r and
+    2 Q_rr + Q_zz = Q_rr - Q_thth = O(r^2); times 1 + sin(2t)/2."""
+    s, w = (x, y)
+    time = 1 + sp.sin(2 * t) / 2
+    Q = (
+        (sp.Rational(1, 10) + s**2 / 10 + w / 20) * time,
+        s * w / 10 * time,
+        (-sp.Rational(1, 5) - w / 10 + s**2 / 20) * time,
+    )
+    H = (
+        (sp.Rational(3, 10) - s**2 / 5 + w**2 / 10) * time,
+        s * w / 5 * time,
+        (-sp.Rational(3, 5) - w**2 / 5 + s**2 / 10) * time,
+    )
+    return Q, H
+
+
+for _geo, _short in (("planar", "planar"), ("axisymmetric", "axi")):
+    _poly = _chns_time(_geo)
+    _Q, _H = _quadratic_tensors()
+    _ENTRIES.append(
+        Solution(
+            f"full-{_short}-time",
+            2,
+            _geo,
+            "time",
+            "quadratic phi, mu (given), v, Q, H (given); linear p; 1 + sin(2t)/2 in time",
+            fields=Fields(phi=_poly.phi, mu=_poly.mu, v=_poly.v, p=_poly.p, Q=_Q, H=_H),
+        )
+    )
+    _ENTRIES.append(
+        Solution(
+            f"nematic-{_short}-time",
+            1,
+            _geo,
+            "time",
+            "quadratic Q; v and phi of chns-" + _short + "-time (prescribed; phi < phi_c - d, the "
+            "thresholding inert: its kink would leave a quadrature error)",
+            fields=Fields(phi=_poly.phi, v=_poly.v, Q=_Q),
         )
     )
 

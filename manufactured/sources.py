@@ -98,6 +98,7 @@ def cartesian_residuals(
         [dQ[i][j] + h_adv * adv[i][j] - S[i][j] - c.Gamma * H[i][j] for j in range(3)] for i in range(3)
     ]
     out["H"] = [[H[i][j] - H_defined[i][j] for j in range(3)] for i in range(3)]
+    out["H_field"] = H
 
     out["continuity"] = C.div_vector(v)
     c_rho = c if sw.density_contrast else c.with_(rho_n=c.rho_i)
@@ -134,11 +135,14 @@ def sources(
     threshold: m.Threshold = m.PAPER_THRESHOLD,
 ) -> dict:
     """Residuals read back in reduced components: phi, mu, continuity (scalars), momentum
-    (2 components), Q and H (3 components: 00, 01, 11) and Q_full, H_full (3x3, reduced frame)."""
+    (2 components), Q and H (3 components: 00, 01, 11) and Q_full, H_full (3x3, reduced frame);
+    and the auxiliary fields the solution implies: mu_field (eq. 10), H_field (eq. 12, 3 components)."""
     G = resolve_geometry(geometry)
     res = cartesian_residuals(f, c, G, anchoring, switches, threshold)
     out = {k: G.read_scalar(res[k]) for k in ("phi", "mu", "continuity")}
     out["mu_field"] = G.read_scalar(res["mu_field"])
+    H = G.read_tensor(res["H_field"])
+    out["H_field"] = [H[0][0], H[0][1], H[1][1]]
     out["momentum"] = G.read_vector(res["momentum"])
     for k in ("Q", "H"):
         full = G.read_tensor(res[k])

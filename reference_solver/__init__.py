@@ -14,7 +14,7 @@ class ReferenceImplementation:
 
     @staticmethod
     def solve_coupled(problem):
-        from reference_solver.skfem.mms import solve
+        from reference_solver.skfem.mms_full import solve
 
         return solve(problem)
 
@@ -23,6 +23,12 @@ class ReferenceImplementation:
         from reference_solver.skfem.drop import solve_retraction
 
         return solve_retraction(problem, progress=progress, checkpoint=checkpoint)
+
+    @staticmethod
+    def solve_saturn(problem, progress=None):
+        from reference_solver.skfem.saturn import solve
+
+        return solve(problem, progress=progress)
 
 
 def make_solver() -> ReferenceImplementation:

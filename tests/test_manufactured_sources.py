@@ -232,4 +232,6 @@ def test_given_H_gets_its_own_source(geometry):
     pt = {S0: 0.3, S1: 0.4, T: 0.0}
     for got, want in zip(s["H"], given):
         assert float(got.subs(pt)) == pytest.approx(float(want.subs(pt)), abs=1e-9)
-    assert float(s["H_full"][2][2].subs(pt)) == pytest.approx(-float((given[0] + given[2]).subs(pt)), abs=1e-9)
+    assert float(s["H_full"][2][2].subs(pt)) == pytest.approx(
+        -float((given[0] + given[2]).subs(pt)), abs=1e-9
+    )

@@ -31,12 +31,19 @@ class Algebra:
         return f"Algebra({self.name!r})"
 
 
+def _clip(x, lo, hi):
+    """np.clip that also takes complex arrays (comparing real parts), as complex-step
+    differentiation of a model function needs: the clipped branches have zero derivative."""
+    x = np.asarray(x)
+    return np.where(x.real <= lo, lo, np.where(x.real >= hi, hi, x))
+
+
 numpy_algebra = Algebra(
     name="numpy",
     sqrt=np.sqrt,
     tanh=np.tanh,
     exp=np.exp,
-    clip=np.clip,
+    clip=_clip,
     rational=lambda p, q: p / q,
 )
 

@@ -5,8 +5,10 @@ from __future__ import annotations
 from lcverify.scenes.anchoring_mappings import AnchoringMappings
 from lcverify.scenes.base import Scene, SettingError, Verdict
 from lcverify.scenes.mms_chns import SCENES as MMS_CHNS_SCENES
+from lcverify.scenes.mms_nematic import SCENES as MMS_NEMATIC_SCENES
 from lcverify.scenes.mms_scalar import SCENES as MMS_SCALAR_SCENES
 from lcverify.scenes.retraction import SCENES as RETRACTION_SCENES
+from lcverify.scenes.saturn_ring import SCENES as SATURN_SCENES
 from lcverify.scenes.static_drop import SCENES as STATIC_DROP_SCENES
 
 _SCENES: dict[str, Scene] = {}
@@ -30,7 +32,14 @@ def names() -> list[str]:
 
 
 register(AnchoringMappings())
-for _scene in MMS_SCALAR_SCENES + MMS_CHNS_SCENES + RETRACTION_SCENES + STATIC_DROP_SCENES:
+for _scene in (
+    MMS_SCALAR_SCENES
+    + MMS_CHNS_SCENES
+    + MMS_NEMATIC_SCENES
+    + RETRACTION_SCENES
+    + STATIC_DROP_SCENES
+    + SATURN_SCENES
+):
     register(_scene)
 
 __all__ = ["Scene", "SettingError", "Verdict", "get", "names", "register"]

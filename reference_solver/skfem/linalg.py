@@ -37,6 +37,17 @@ def available() -> tuple[str, ...]:
     return tuple(found)
 
 
+def _pardiso_solver():
+    """A new PyPardisoSolver. Its constructor looks for MKL's library (find_library, which
+    forks, then a recursive glob of the environment: about 0.25 s); the path found the first
+    time is handed to the later ones through the variable pypardiso reads."""
+    import pypardiso
+
+    solver = pypardiso.PyPardisoSolver()
+    os.environ.setdefault("PYPARDISO_MKL_RT", solver.libmkl._name)
+    return solver
+
+
 def choose(preferred: str | None = None) -> str:
     """``preferred`` if installed, else the first of ORDER that is (env LCVERIFY_SOLVER too)."""
     preferred = preferred or os.environ.get("LCVERIFY_SOLVER")
@@ -54,9 +65,7 @@ def factorize(A: sps.spmatrix, name: str | None = None):
     name = choose(name)
     A = sps.csr_matrix(A)
     if name == "pardiso":
-        import pypardiso
-
-        solver = pypardiso.PyPardisoSolver()
+        solver = _pardiso_solver()
         solver.factorize(A)
 
         def solve_pardiso(b):

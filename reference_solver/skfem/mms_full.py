@@ -1,0 +1,153 @@
+"""Manufactured-solution runs of any combination of modules (flow, phase, nematic).
+
+Implements :class:`lcverify.protocol.CoupledProblem` on :class:`full_model.FullModel`: a
+structured mesh of the rectangle, Dirichlet data from the exact solution on the boundary (on
+the axis only the components that vanish there), constant-step BDF, Newton per step, errors at
+t_end.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import skfem
+
+from lcverify.protocol import CoupledProblem, CoupledResult
+from reference_solver.skfem import bdf, reduced
+from reference_solver.skfem import kinematics as K
+from reference_solver.skfem.chns import StepContext
+from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, GROUPS, FullModel
+from reference_solver.skfem.newton import newton
+
+
+def component_functions(p: CoupledProblem, geometry: str) -> tuple[dict, dict]:
+    """Exact values and gradients per scalar component (v0, v1, p, phi, mu, q0.., h0..)."""
+    values, grads = {}, {}
+    for name, fn in p.exact.items():
+        g = p.exact_gradient.get(name)
+        if name in ("v", "Q", "H"):
+            comps = GROUPS[name]
+            if name == "v":
+                vals, grs = list(fn), list(g)
+            else:  # frame components -> unknowns (a linear map: apply it to values and gradients)
+                vals = _mapped(fn, geometry)
+                grs = [tuple(_mapped([gc[k] for gc in g], geometry)[a] for k in range(2)) for a in range(3)]
+            for a, comp in enumerate(comps):
+                values[comp], grads[comp] = vals[a], grs[a]
+        else:
+            values[name], grads[name] = fn, g
+    return values, grads
+
+
+def _mapped(fns, geometry):
+    def make(a):
+        return lambda x0, x1, t=0.0: reduced.unknown_components([f(x0, x1, t) for f in fns], geometry)[a]
+
+    return [make(a) for a in range(3)]
+
+
+def solve(problem: CoupledProblem) -> CoupledResult:
+    start = time.perf_counter()
+    p = problem
+    (a0, a1), (b0, b1) = p.domain
+    n = p.cells_per_side
+    mesh = skfem.MeshTri.init_tensor(np.linspace(a0, a1, n + 1), np.linspace(b0, b1, n + 1))
+    values, grads = component_functions(p, p.geometry)
+    prescribed = {}
+    for name in p.prescribed:
+        for comp in GROUPS.get(name, (name,)):
+            prescribed[comp] = (values[comp], grads[comp])
+    system = FullModel(
+        mesh, p.coefficients, p.geometry, p.modules, p.terms, p.sources, prescribed, p.anchoring
+    )
+    S = system.S
+    fixed = _dirichlet_dofs(S, p)
+
+    def exact_vector(t):
+        return S.join({c: S.nodal(c, values[c], t) for c in S.names})
+
+    order = 1 if p.scheme == "BDF1" else 2
+    times = [p.t0 + k * p.dt for k in range(order)][::-1]
+    past = [exact_vector(t) for t in times]
+    t, steps, iterations, solver = times[0], 0, 0, ""
+    nsteps = int(round((p.t_end - p.t0) / p.dt)) - (order - 1)
+    for _ in range(nsteps):
+        t_new = t + p.dt
+        hist = S.split(bdf.history_term(order, 1.0, past))
+        system.ctx = StepContext(
+            t=t_new, dt=p.dt, a0=bdf.weights(order)[0], history={c: hist[c] for c in DYNAMIC if c in hist}
+        )
+        guess = past[0].copy()
+        guess[fixed] = exact_vector(t_new)[fixed]
+        x, rep = newton(system.residual, system.jacobian, guess, fixed)
+        iterations += rep.iterations
+        solver = rep.solver
+        past = [x] + past[:-1] if order > 1 else [x]
+        t, steps = t_new, steps + 1
+    errors = field_errors(S, past[0], values, grads, p.geometry, t)
+    return CoupledResult(errors, S.N, (a1 - a0) / n, steps, iterations, solver, time.perf_counter() - start)
+
+
+def _dirichlet_dofs(S, p: CoupledProblem) -> np.ndarray:
+    mesh = S.mesh
+    a0 = p.domain[0][0]
+    on_axis = p.geometry == K.AXISYMMETRIC and abs(a0) < 1e-14
+    off_axis = (
+        mesh.facets_satisfying(lambda x: x[0] > a0 + 1e-12, boundaries_only=True)
+        if on_axis
+        else mesh.boundary_facets()
+    )
+    axis = mesh.facets_satisfying(lambda x: x[0] < a0 + 1e-12, boundaries_only=True) if on_axis else None
+    fixed = []
+    for c in S.names:
+        b = S.bases[c]
+        if c == "p":
+            corner = np.argmin((b.doflocs[0] - p.domain[0][1]) ** 2 + (b.doflocs[1] - p.domain[1][1]) ** 2)
+            fixed.append(S.global_dofs(c, [corner]))
+            continue
+        fixed.append(S.global_dofs(c, b.get_dofs(facets=off_axis).all()))
+        if on_axis and c in AXIS_ZERO:
+            fixed.append(S.global_dofs(c, b.get_dofs(facets=axis).all()))
+    return np.unique(np.concatenate(fixed))
+
+
+def field_errors(S, x, values, grads, geometry, t) -> dict:
+    """L2 and H1-seminorm errors per field (vector and tensor fields: summed over their
+    reduced-frame components, Q_xx, Q_xy, Q_yy or Q_rr, Q_rz, Q_zz); p: L2 of the mean-free part."""
+    parts = S.split(x)
+    basis2 = skfem.CellBasis(S.mesh, skfem.ElementTriP2(), intorder=8)
+    basis1 = skfem.CellBasis(S.mesh, skfem.ElementTriP1(), intorder=8)
+    X = np.asarray(basis2.global_coordinates())
+    wdx = K.weight(geometry, X) * basis2.dx
+
+    def on_fine(c):
+        b = basis1 if c == "p" else basis2
+        f = b.interpolate(parts[c])
+        return np.asarray(f), f.grad
+
+    out = {}
+    fields = {}
+    for c in S.names:
+        group = next((g for g, comps in GROUPS.items() if c in comps), c)
+        fields.setdefault(group, []).append(c)
+    for group, comps in fields.items():
+        num = [on_fine(c) for c in comps]
+        if group == "p":
+            e = num[0][0] - values["p"](X[0], X[1], t)
+            e = e - np.sum(e * wdx) / np.sum(wdx)
+            out[("p", "L2")] = math.sqrt(np.sum(e**2 * wdx))
+            continue
+        ex = [(values[c](X[0], X[1], t), [grads[c][k](X[0], X[1], t) for k in range(2)]) for c in comps]
+        if group in ("Q", "H"):  # compare the reduced-frame components
+            num = [tuple(reduced.frame_components([u[i] for u in num], geometry)) for i in (0, 1)]
+            num = [(num[0][a], [num[1][a][0], num[1][a][1]]) for a in range(3)]
+            exv = reduced.frame_components([e[0] for e in ex], geometry)
+            exg = [reduced.frame_components([e[1][k] for e in ex], geometry) for k in range(2)]
+            ex = [(exv[a], [exg[0][a], exg[1][a]]) for a in range(3)]
+        l2 = sum((u[0] - e[0]) ** 2 for u, e in zip(num, ex))
+        h1 = sum((u[1][k] - e[1][k]) ** 2 for u, e in zip(num, ex) for k in range(2))
+        out[(group, "L2")] = math.sqrt(np.sum(l2 * wdx))
+        out[(group, "H1")] = math.sqrt(np.sum(h1 * wdx))
+    return out
