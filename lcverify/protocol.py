@@ -114,6 +114,7 @@ class CoupledProblem:
     t0: float = 0.0
     prescribed: tuple = ()  # fields imposed from ``exact`` instead of solved for (e.g. phi, v)
     anchoring: str = "homeotropic"
+    coupling: str = "monolithic"  # or "segregated": phi, then Q, then the flow, once per step
 
 
 @dataclass(frozen=True)
@@ -189,3 +190,27 @@ class SaturnResult:
     linear_solver: str
     wall_seconds: float
     profile: dict  # r, Q_rr, Q_zz, Q_thth along the equator
+
+
+@dataclass(frozen=True)
+class DefectProblem:
+    """A +1/2 (at x = +d0/2) and a -1/2 (at x = -d0/2) disclination on y = 0 in 2D planar
+    geometry, far field along x; Q alone or with backflow. Units: the coherence length
+    ell_c = sqrt(L1/|A|) and 1/(Gamma |A|); LdG constants in the paper's ratios B = 6A, C = -6A.
+    The implementation returns a table with columns t, x_minus, y_minus, x_plus, y_plus, d until
+    annihilation, and a cost dict with dofs, steps, wall_seconds, annihilation_time and
+    annihilation_place (x of the meeting point).
+    """
+
+    d0: float = 10.0
+    domain_half: float = 30.0
+    cells_per_coherence: float = 2.0
+    backflow: bool = False
+    viscosity: float = 1.0  # eta: viscous stress 2 eta D
+    density: float = 0.1
+    xi: float = 0.6
+    t_end: float = 400.0  # stop if not annihilated by then
+    dt0: float = 0.01
+    dt_max: float = 2.0
+    rtol: float = 1e-3
+    boundary: str = "dirichlet"

@@ -30,6 +30,12 @@ class ReferenceImplementation:
 
         return solve(problem, progress=progress)
 
+    @staticmethod
+    def solve_defects(problem, progress=None):
+        from reference_solver.skfem.defects import solve
+
+        return solve(problem, progress=progress)
+
 
 def make_solver() -> ReferenceImplementation:
     return ReferenceImplementation()

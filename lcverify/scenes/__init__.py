@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from lcverify.scenes.anchoring_mappings import AnchoringMappings
 from lcverify.scenes.base import Scene, SettingError, Verdict
+from lcverify.scenes.defect_annihilation import SCENES as DEFECT_SCENES
 from lcverify.scenes.mms_chns import SCENES as MMS_CHNS_SCENES
 from lcverify.scenes.mms_nematic import SCENES as MMS_NEMATIC_SCENES
 from lcverify.scenes.mms_scalar import SCENES as MMS_SCALAR_SCENES
@@ -39,6 +40,7 @@ for _scene in (
     + RETRACTION_SCENES
     + STATIC_DROP_SCENES
     + SATURN_SCENES
+    + DEFECT_SCENES
 ):
     register(_scene)
 

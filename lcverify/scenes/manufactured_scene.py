@@ -94,6 +94,9 @@ class ManufacturedScene(Scene):
     all_rungs_offset = 1  # the all-terms ladder starts one rung finer and adds one
     first_time_step = 0.2  # the BDF ladder: first_time_step / 2^k to t = time_t_end
     time_t_end = 1.0
+    #: "segregated" adds the BDF ladders of the split scheme (phi, then Q, then flow, one sweep
+    #: per step), whose lagged coupling is first order in dt whatever the BDF order
+    couplings: tuple = ("monolithic",)
     anchoring = "homeotropic"
 
     @staticmethod
@@ -128,11 +131,22 @@ class ManufacturedScene(Scene):
                 )
         return configs
 
+    def temporal_cases(self):
+        return [
+            (s, c, s if c == "monolithic" else f"{s}-{c}") for c in self.couplings for s in ("BDF1", "BDF2")
+        ]
+
+    @staticmethod
+    def expected_time_order(case: str) -> int:
+        return 1 if (case.startswith("BDF1") or case.endswith("segregated")) else 2
+
     def check_names(self, settings):
-        cases = self.configs(settings["configs"]) + (["BDF1", "BDF2"] if settings["temporal"] else [])
+        cases = self.configs(settings["configs"])
+        if settings["temporal"]:
+            cases += [name for _, _, name in self.temporal_cases()]
         return [f"{c}: {f} {n} order" for c in cases for (f, n) in self.space_orders]
 
-    def _problem(self, solution, config, cells, scheme, dt, t_end):
+    def _problem(self, solution, config, cells, scheme, dt, t_end, coupling="monolithic"):
         sol, exact, grads, src = problem_data(
             solution.format(short=self.short), self.coefficients(), self.terms_for(config)
         )
@@ -151,6 +165,7 @@ class ManufacturedScene(Scene):
             t_end,
             prescribed=self.prescribed,
             anchoring=self.anchoring,
+            coupling=coupling,
         )
 
     def run(self, level, settings, progress=None, workdir=None):
@@ -167,11 +182,13 @@ class ManufacturedScene(Scene):
                     prob = self._problem(self.space_solution, config, n, "BDF1", 0.5, 0.5)
                     records += self._record(solve(prob), config, {"h": 1.0 / n}, cost, progress)
             if settings["temporal"]:
-                for scheme in ("BDF1", "BDF2"):
+                for scheme, coupling, case in self.temporal_cases():
                     for k in range(4 + level):
                         dt = self.first_time_step / 2**k
-                        prob = self._problem(self.time_solution, "all", 4, scheme, dt, self.time_t_end)
-                        records += self._record(solve(prob), scheme, {"dt": dt}, cost, progress)
+                        prob = self._problem(
+                            self.time_solution, "all", 4, scheme, dt, self.time_t_end, coupling
+                        )
+                        records += self._record(solve(prob), case, {"dt": dt}, cost, progress)
         table = convergence_table(records)
         obs = pd.DataFrame([{"t": 0.5}])
         return Run(self.name, level, settings, obs, cost, tables={"convergence": table})
@@ -203,8 +220,8 @@ class ManufacturedScene(Scene):
         for (case, field, norm), g in table.groupby(["case", "field", "norm"], sort=False):
             if (field, norm) not in self.space_orders:
                 continue  # reported in the table, not judged (auxiliary fields without a claim)
-            temporal = case in ("BDF1", "BDF2")
-            expected = (1 if case == "BDF1" else 2) if temporal else self.space_orders[(field, norm)]
+            temporal = case.startswith("BDF")
+            expected = self.expected_time_order(case) if temporal else self.space_orders[(field, norm)]
             x = g["dt"] if temporal else g["h"]
             lenient = (field, norm) in self.superconvergent and (
                 case != "all" or (field, norm) in self.superconvergent_everywhere
@@ -228,10 +245,14 @@ class ManufacturedScene(Scene):
         from lcverify.report.figures import convergence_figure, cost_figure
 
         table = run.tables["convergence"]
-        main = table[table.case.isin(["all", "BDF1", "BDF2"])]
+        main = table[table.case.isin(["all"] + [name for _, _, name in self.temporal_cases()])]
         fig = convergence_figure(main, out_dir / "figures" / f"{self.name}.png", self.name)
+        front = main[main.case == "all"]
+        if len(self.couplings) > 1:  # the schemes side by side: one line per (scheme, field), L2
+            timed = main[(main.case != "all") & (main.norm == "L2") & main.field.isin(["v", "phi", "Q"])]
+            front = timed.assign(field=timed.case + " " + timed.field)
         fig2 = cost_figure(
-            main[main.case == "all"],
+            front,
             out_dir / "figures" / f"{self.name}-cost.png",
             f"{self.name}: error against wall seconds",
         )

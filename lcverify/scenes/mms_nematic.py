@@ -13,13 +13,21 @@ Each of the ten coupling terms alone, then all (the thresholding is inert there:
 |phi| <= 0.75 < phi_c - d; mms-q covers it).
 
 Expected orders (P2 for Q, H, phi, mu, v; P1 pressure): L2 3 and H1 2 for Q, phi, v (and mu),
-p L2 2; BDF1 1, BDF2 2. H is reported, not judged: the issue states no order for it, and the
-measured one (L2 about 2.3, H1 about 1.2) is below the P2 best approximation, as an auxiliary
-field defined by a second derivative of Q can be. Coefficients are O(1) so every term matters
-(A = -0.5, B = -1.5, C = 1.5, L1 = 0.5, Gamma = 1, W = 1, xi = 0.6).
+p L2 2; BDF1 1, BDF2 2, judged within 0.15 on the last pair of rungs. Two exceptions, both
+superconvergence before the asymptotic range on the default ladder (h = 1/4..1/32), judged as
+"order >= expected - 0.15": the pressure and Q in L2 of mms-full (measured, planar, all terms:
+Q 3.29, 3.45, 3.26 then 3.09 at h = 1/32 -> 1/64; p 2.50, 2.24, 2.03 then 2.00). H is reported,
+not judged: no order is claimed for it, and the measured one (L2 2.1-2.3, H1 1.1-1.3, falling
+towards 2 and 1 at h = 1/64) is one below the P2 best approximation, as for a field defined by a
+second derivative of Q. Coefficients are O(1) so every term matters (A = -0.5, B = -1.5,
+C = 1.5, L1 = 0.5, Gamma = 1, W = 1, xi = 0.6). The BDF ladder starts at dt = 0.05 (BDF2 is
+pre-asymptotic above: 2.29 at 0.1 -> 0.05) and ends at t = 0.5. mms-full also runs the
+segregated scheme (phi, then Q and H, then v and p, one sweep per step, each block by Newton
+with the others frozen): its lagged coupling is first order, so both of its BDF ladders are
+judged against order 1, and its cost against the monolithic one is in the report's speed figure.
 
-Cost at level 0 (2 cores): mms-q about 1 minute per geometry; mms-full several minutes with
-every configuration (``lcverify check``), about 1 minute with ``configs=all`` (the report).
+Cost at level 0 (2 cores): mms-q about 1-2 minutes per geometry; mms-full about 4 minutes with
+``configs=all`` (the report) and 10-15 with every configuration (``lcverify check``).
 """
 
 from __future__ import annotations
@@ -59,11 +67,13 @@ class MMSFull(ManufacturedScene):
     all_terms = Terms(threshold=False)
     space_orders = {**NEWTONIAN_ORDERS, **Q_ORDERS}
     superconvergent = {
-        ("p", "L2"): "superconverges before its asymptotic range on the single-term ladders",
+        ("p", "L2"): "superconverges on the rungs h = 1/4..1/32 (2.50, 2.24, 2.03 planar, 2.25 "
+        "axisymmetric at 1/16 -> 1/32) and settles at 2.00 for 1/32 -> 1/64 (measured, planar)",
         ("Q", "L2"): "superconverges on the rungs h = 1/4..1/32 (3.29, 3.45, 3.26 all terms) and "
         "settles at 3.09 for h = 1/32 -> 1/64 (measured, planar): judged as order >= 3 - 0.15",
     }
-    superconvergent_everywhere = (("Q", "L2"),)
+    superconvergent_everywhere = (("Q", "L2"), ("p", "L2"))
+    couplings = ("monolithic", "segregated")
     all_rungs_offset = 0
     first_time_step = 0.05
     time_t_end = 0.5

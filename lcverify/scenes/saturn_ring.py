@@ -61,7 +61,12 @@ class SaturnRing(Scene):
         "radius_over_coherence": Setting(10.0, "a / ell_c of the mesh ladder", low=2.0, high=60.0),
         "sizes": Setting("5,10,20", "a / ell_c values of the size ladder (comma list)"),
         "anchoring": Setting("strong", "homeotropic anchoring on the sphere", choices=("strong", "finite")),
-        "W_s": Setting(5.0, "finite anchoring strength W_s a / L1", low=0.0, high=1e4),
+        "W_s": Setting(
+            30.0,
+            "finite anchoring strength W_s a / L1 (the ring leaves the equator below about 7)",
+            low=0.0,
+            high=1e4,
+        ),
         "outer_radius": Setting(8.0, "outer boundary rho / a (far field imposed there)", low=3.0, high=50.0),
     }
 
@@ -223,7 +228,7 @@ class SaturnRing(Scene):
                     b,
                     0.0,
                     a <= b,
-                    f"W_s = {run.settings['W_s']:g}: {a:.4f} vs strong {b:.4f}",
+                    f"W_s = {run.parameters['W_s']:g}: {a:.4f} vs strong {b:.4f}",
                 )
             )
         return out
@@ -248,7 +253,7 @@ class SaturnRing(Scene):
         ax[1].semilogx(mesh.cells_per_coherence, mesh.r_ring, "s-")
         ax[1].set_xlabel("cells per ell_c")
         ax[1].set_ylabel("r_ring / a")
-        ax[1].set_title(f"mesh ladder, a/ell_c = {run.settings['radius_over_coherence']:g}", fontsize=9)
+        ax[1].set_title(f"mesh ladder, a/ell_c = {run.parameters['radius_over_coherence']:g}", fontsize=9)
         fig.tight_layout()
         path = out_dir / "figures" / f"{self.name}.png"
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -109,8 +109,18 @@ class FullModel:
     def residual(self, x):
         return self.system.residual(x)
 
-    def jacobian(self, x):
-        return self.system.jacobian(x)
+    def jacobian(self, x, only=None):
+        return self.system.jacobian(x, only)
+
+    def module_components(self):
+        """The components of each module present, in the order of a segregated sweep:
+        the phase field, then the nematic order (with H), then the flow."""
+        groups = [
+            [c for c, _ in MODULE_COMPONENTS["phase"]],
+            [c for c, _ in MODULE_COMPONENTS["nematic"]] + [c for c, _ in H_COMPONENTS],
+            [c for c, _ in MODULE_COMPONENTS["flow"]],
+        ]
+        return [[c for c in g if c in self.S.names] for g in groups if any(c in self.S.names for c in g)]
 
     # --- data at quadrature points ------------------------------------------------------------
     def _cached(self, key, make):

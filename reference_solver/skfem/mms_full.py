@@ -66,7 +66,7 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     fixed = _dirichlet_dofs(S, p)
 
     def exact_vector(t):
-        return S.join({c: S.nodal(c, values[c], t) for c in S.names})
+        return S.join({c: _nodal(S, c, values[c], t, p.geometry) for c in S.names})
 
     order = 1 if p.scheme == "BDF1" else 2
     times = [p.t0 + k * p.dt for k in range(order)][::-1]
@@ -81,13 +81,37 @@ def solve(problem: CoupledProblem) -> CoupledResult:
         )
         guess = past[0].copy()
         guess[fixed] = exact_vector(t_new)[fixed]
-        x, rep = newton(system.residual, system.jacobian, guess, fixed)
-        iterations += rep.iterations
+        if p.coupling == "segregated":
+            x = guess
+            for group in system.module_components():
+                inside = np.concatenate([np.arange(*S.offsets[c]) for c in group])
+                frozen = np.union1d(fixed, np.setdiff1d(np.arange(S.N), inside))
+                x, rep = newton(system.residual, lambda y, g=group: system.jacobian(y, g), x, frozen)
+                iterations += rep.iterations
+        elif p.coupling == "monolithic":
+            x, rep = newton(system.residual, system.jacobian, guess, fixed)
+            iterations += rep.iterations
+        else:
+            raise ValueError(f"coupling must be 'monolithic' or 'segregated', got {p.coupling!r}")
         solver = rep.solver
         past = [x] + past[:-1] if order > 1 else [x]
         t, steps = t_new, steps + 1
     errors = field_errors(S, past[0], values, grads, p.geometry, t)
     return CoupledResult(errors, S.N, (a1 - a0) / n, steps, iterations, solver, time.perf_counter() - start)
+
+
+def _nodal(S, name, fn, t, geometry):
+    """The Lagrange interpolant of an exact field. Axisymmetric expressions may divide by r
+    (hoop terms of H, finite in the limit): on the axis they are taken at r = 1e-7 instead,
+    where the O(r^2) error is far below any discretisation error measured here."""
+    b = S.bases[name]
+    x0 = b.doflocs[0]
+    if geometry == K.AXISYMMETRIC:
+        x0 = np.where(x0 == 0.0, 1e-7, x0)
+    out = np.broadcast_to(np.asarray(fn(x0, b.doflocs[1], t), dtype=float), (b.N,)).copy()
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"exact {name} is not finite at some nodes (t = {t:g})")
+    return out
 
 
 def _dirichlet_dofs(S, p: CoupledProblem) -> np.ndarray:

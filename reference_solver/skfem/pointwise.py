@@ -141,16 +141,20 @@ class PointwiseSystem:
             out += self.linear @ x - (0.0 if self.linear_rhs is None else self.linear_rhs)
         return out
 
-    def jacobian(self, x: np.ndarray) -> sps.csr_matrix:
+    def jacobian(self, x: np.ndarray, only=None) -> sps.csr_matrix:
+        """dR/dx; with ``only`` (component names) just the diagonal block of those components
+        (for a segregated solve of one module with the others frozen), zero elsewhere."""
         U = self.S.interpolate(x)
         coeffs = {}  # (test, trial) -> array (SLOTS test, SLOTS trial, elem, qp)
-        for trial in self.S.names:
+        for trial in only or self.S.names:
             for s in range(1 if trial in self.value_only else SLOTS):
                 Uc = dict(U)
                 slots = [np.asarray(a, dtype=complex) for a in U[trial]]
                 slots[s] = slots[s] + 1j * _H
                 Uc[trial] = tuple(slots)
                 for test, (F, P) in self._evaluate(Uc).items():
+                    if only is not None and test not in only:
+                        continue
                     for a, dens in enumerate((F, P[0], P[1])):
                         d = np.imag(dens) / _H if np.iscomplexobj(dens) else None
                         if d is None or not np.any(d):

@@ -36,6 +36,7 @@ from reference_solver.skfem import reduced
 from reference_solver.skfem.chns import StepContext
 from reference_solver.skfem.full_model import FullModel
 from reference_solver.skfem.newton import NewtonDivergence, newton
+from reference_solver.skfem.probes import zero_crossings
 
 AXI = reduced.AXISYMMETRIC
 
@@ -187,22 +188,18 @@ def equator_profile(S, x, r_max, samples=4000):
 def ring_observables(profile, q_e):
     """r_ring: the sign change of Q_zz - Q_rr (the two largest eigenvalues cross), linearly
     interpolated between samples of the P2 field; core_size: the width of the interval around
-    it where |Q_zz - Q_rr| < q_e / 2 (the director jumps from e_r to e_z across the core)."""
+    it where |Q_zz - Q_rr| < q_e / 2 (the director jumps from e_r to e_z across the core), its
+    ends interpolated likewise."""
     g = profile["Q_zz"] - profile["Q_rr"]
     r = profile["r"]
-    sign_changes = np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)[0]
-    if len(sign_changes) == 0:
+    roots = zero_crossings(r, g)
+    if not roots:
         return float("nan"), float("nan"), 0
-    i = sign_changes[0]
-    r_ring = r[i] - g[i] * (r[i + 1] - r[i]) / (g[i + 1] - g[i])
-    inside = np.abs(g) < q_e / 2
-    lo = i
-    while lo > 0 and inside[lo - 1]:
-        lo -= 1
-    hi = i + 1
-    while hi < len(r) - 1 and inside[hi + 1]:
-        hi += 1
-    return float(r_ring), float(r[hi] - r[lo]), len(sign_changes)
+    r_ring = roots[0]
+    below = [v for v in zero_crossings(r, np.abs(g) - q_e / 2) if v < r_ring]
+    above = [v for v in zero_crossings(r, np.abs(g) - q_e / 2) if v > r_ring]
+    core = (above[0] - below[-1]) if below and above else float("nan")
+    return float(r_ring), float(core), len(roots)
 
 
 def energies(S, x, c, p: SaturnProblem, sphere_facets):

@@ -1,0 +1,218 @@
+r"""Annihilation of a +1/2 and a -1/2 disclination in 2D planar geometry, with or without flow.
+
+Lengths in units of the coherence length ell_c = sqrt(L1/|A|), time in 1/(Gamma |A|): L1 = 1,
+Gamma = 1, A = -1, B = 6A, C = -6A (the paper's appendix ratios). The -1/2 starts at
+(-d0/2, 0), the +1/2 at (+d0/2, 0), in the director field
+
+    theta(x, y) = 1/2 atan2(y, x - d0/2) - 1/2 atan2(y, x + d0/2),  n = (cos theta, sin theta),
+
+Q = q_e (n n - I/3): the far field is along x, the line joining them. The configuration is
+mirror symmetric about y = 0, so the upper half {y >= 0} is solved with the symmetry condition
+Q_xy = 0 (and v_y = 0, free slip) on y = 0; the outer walls keep the initial Q (Dirichlet) and,
+with flow, no slip. The mesh is fine (ell_c / cells_per_coherence) in the band the defects
+travel, |x| < d0/2 + 4, y < 4, and grows geometrically outside.
+
+Cores: on the symmetry line Q_xy = 0, and the in-plane anisotropy Q_xx - Q_yy is positive
+outside the pair (director along x) and negative between the cores (director along y): each
+core is a sign change of Q_xx - Q_yy, located by linear interpolation between 2000 samples of
+the P2 field on y = 0 (subcell accuracy). Annihilated when no sign change is left.
+
+Backflow: the full momentum balance with the nematic stress (21), H carried as a field
+(:mod:`full_model`), viscosity ``viscosity``, density ``density``, flow-alignment ``xi``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pandas as pd
+import skfem
+
+from lcverify import model as m
+from lcverify.model.parameters import equilibrium_order
+from lcverify.model.terms import Terms
+from lcverify.protocol import DefectProblem
+from reference_solver.skfem import reduced
+from reference_solver.skfem.full_model import DYNAMIC, FullModel
+from reference_solver.skfem.probes import zero_crossings
+from reference_solver.skfem.stepper import integrate
+
+PLANAR = reduced.PLANAR
+
+
+class _Annihilated(Exception):
+    pass
+
+
+def coefficients(p: DefectProblem):
+    A = -1.0
+    B, C = 6.0 * A, -6.0 * A
+    base = m.preset("qiu2021-planar").coefficients()
+    return base.with_(
+        A=A,
+        B=B,
+        C=C,
+        L1=1.0,
+        Gamma=1.0,
+        xi=p.xi,
+        q_e=equilibrium_order(A, B, C),
+        eta_i=p.viscosity,  # at phi = -1 the viscous stress is 2 eta_n D
+        eta_n=p.viscosity,
+        rho_i=p.density,
+        rho_n=p.density,
+        g=0.0,
+        W=0.0,
+    )
+
+
+def _graded(fine_half: float, total: float, h: float, growth: float = 1.2) -> np.ndarray:
+    """Nodes on [0, total]: uniform h up to fine_half, then geometrically growing."""
+    nodes = list(np.arange(0.0, fine_half + 1e-12, h))
+    while nodes[-1] < total - 1e-12:
+        nodes.append(min(nodes[-1] + (nodes[-1] - nodes[-2]) * growth, total))
+    if len(nodes) > 3 and total - nodes[-2] < 0.3 * (nodes[-2] - nodes[-3]):
+        nodes.pop(-2)
+    return np.array(nodes)
+
+
+def mesh_for(p: DefectProblem) -> skfem.MeshTri:
+    h = 1.0 / p.cells_per_coherence
+    half_x = _graded(p.d0 / 2 + 4.0, p.domain_half, h)
+    x = np.concatenate([-half_x[::-1], half_x[1:]])
+    y = _graded(4.0, p.domain_half, h)
+    return skfem.MeshTri.init_tensor(x, y)
+
+
+def director_angle(x, y, d0):
+    return 0.5 * np.arctan2(y, x - d0 / 2) - 0.5 * np.arctan2(y, x + d0 / 2)
+
+
+def initial_q(x, y, d0, q_e):
+    th = director_angle(x, y, d0)
+    nx, ny = np.cos(th), np.sin(th)
+    return (q_e * (nx * nx - 1 / 3), q_e * nx * ny, q_e * (ny * ny - 1 / 3))
+
+
+def core_finder(S, p: DefectProblem, samples: int = 2000):
+    """x -> x positions of the sign changes of Q_xx - Q_yy on y = 0, interpolated (sorted)."""
+    xs = np.linspace(-p.d0 / 2 - 3.0, p.d0 / 2 + 3.0, samples)
+    probes = S.bases["q0"].probes(np.vstack([xs, np.full_like(xs, 1e-12)]))
+
+    def find(x):
+        parts = S.split(x)
+        return zero_crossings(xs, probes @ parts["q0"] - probes @ parts["q2"])
+
+    return find
+
+
+def solve(p: DefectProblem, progress=None, checkpoint=None):
+    """(observables table, cost dict): t, x_minus, y_minus, x_plus, y_plus, d per accepted step
+    until annihilation; cost with the annihilation time and place."""
+    start = time.perf_counter()
+    c = coefficients(p)
+    mesh = mesh_for(p)
+    modules = ("flow", "nematic") if p.backflow else ("nematic",)
+    terms = Terms.only("advect_Q", "corotation", "nematic_stress", "inertia") if p.backflow else Terms.none()
+    system = FullModel(mesh, c, PLANAR, modules, terms)
+    S = system.S
+    b = S.bases["q0"]
+    q = initial_q(b.doflocs[0], b.doflocs[1], p.d0, c.q_e)
+    parts = {name: np.zeros(S.bases[name].N) for name in S.names}
+    parts.update({"q0": q[0], "q1": q[1], "q2": q[2]})
+    x0 = S.join(parts)
+    fixed = _fixed_dofs(S, p)
+    if progress:
+        progress(f"defect pair d0 = {p.d0:g} ell_c, backflow {p.backflow}: {S.N} DOFs")
+
+    find_cores = core_finder(S, p)
+    rows = []
+    track = {"prev": (-p.d0 / 2, p.d0 / 2), "end": None}
+
+    def on_output(t, x):
+        cores = find_cores(x)
+        if len(cores) < 2:
+            if t > 0:
+                track["end"] = t
+                raise _Annihilated
+            return
+        # the pair nearest to the previous positions (a spurious extra zero would be far away)
+        minus = min(cores, key=lambda v: abs(v - track["prev"][0]))
+        plus = min(cores, key=lambda v: abs(v - track["prev"][1]))
+        track["prev"] = (minus, plus)
+        rows.append(
+            {"t": t, "x_minus": minus, "y_minus": 0.0, "x_plus": plus, "y_plus": 0.0, "d": plus - minus}
+        )
+
+    error = np.concatenate([np.arange(*S.offsets[f"q{k}"]) for k in range(3)])
+    try:
+        stats = integrate(
+            system,
+            x0,
+            fixed,
+            0.0,
+            p.t_end,
+            p.dt0,
+            error,
+            None,
+            on_output,
+            rtol=p.rtol,
+            atol=p.rtol,
+            dt_max=p.dt_max,
+            progress=progress,
+            history_fields=tuple(f for f in DYNAMIC if f in S.names),
+        )
+        steps = stats.accepted
+    except _Annihilated:
+        steps = len(rows)
+    table = pd.DataFrame(rows)
+    t_end = track["end"]
+    place = float("nan")
+    if t_end is not None and len(table):
+        last = table.iloc[-1]
+        # the last interval: d falls to zero, extrapolated along the final d^2(t) slope
+        if len(table) >= 3:
+            t2, d2 = table.t.values[-3:], table.d.values[-3:] ** 2
+            slope = np.polyfit(t2, d2, 1)[0]
+            t_end = float(last.t - last.d**2 / slope) if slope < 0 else t_end
+        place = float((last.x_minus + last.x_plus) / 2)
+    cost = {
+        "dofs": S.N,
+        "steps": steps,
+        "wall_seconds": time.perf_counter() - start,
+        "annihilation_time": float("nan") if t_end is None else float(t_end),
+        "annihilation_place": place,
+        "q_e": c.q_e,
+    }
+    return table, cost
+
+
+def _fixed_dofs(S, p: DefectProblem) -> np.ndarray:
+    mesh = S.mesh
+    L = p.domain_half
+    walls = mesh.facets_satisfying(
+        lambda x: (np.abs(x[0]) > L - 1e-9) | (x[1] > L - 1e-9), boundaries_only=True
+    )
+    line = mesh.facets_satisfying(lambda x: x[1] < 1e-12, boundaries_only=True)
+    fixed = []
+    for name in S.names:
+        b = S.bases[name]
+        if name == "p":
+            fixed.append(S.global_dofs(name, [int(np.argmin(np.hypot(b.doflocs[0] - L, b.doflocs[1] - L)))]))
+            continue
+        if name in ("q0", "q1", "q2", "v0", "v1"):
+            fixed.append(S.global_dofs(name, b.get_dofs(facets=walls).all()))
+        if name in ("q1", "v1", "h1"):
+            fixed.append(S.global_dofs(name, b.get_dofs(facets=line).all()))
+    return np.unique(np.concatenate(fixed))
+
+
+def one_constant_rate(R_s: float, r_c: float) -> float:
+    """d(d^2)/dt = -8 L1 Gamma / ln(R_s / r_c) for a +-1/2 pair without flow (L1 = Gamma = 1).
+
+    From the Frank energy 2 pi K |k1 k2| ln(d / r_c) of the pair (K = 2 L1 q^2 for Q = q(nn - I/3))
+    and the drag pi gamma_1 k^2 ln(R_s / r_c) v of a moving defect (gamma_1 = 2 q^2 / Gamma):
+    each core moves at 2 K / (gamma_1 d ln(R_s/r_c)), so d(d^2)/dt = -8 (K/gamma_1)/ln(R_s/r_c).
+    """
+    return -8.0 / math.log(R_s / r_c)

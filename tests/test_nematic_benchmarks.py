@@ -1,0 +1,82 @@
+"""Saturn ring and defect annihilation: the solvers' observables on small, quick cases."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from lcverify.protocol import DefectProblem, SaturnProblem
+from lcverify.scenes import get
+from lcverify.scenes.defect_annihilation import approach
+from reference_solver.skfem import defects, saturn
+
+
+def test_ring_observables_interpolate_the_sign_change():
+    r = np.linspace(1.0, 2.0, 11)
+    profile = {"r": r, "Q_rr": 1.2 - r, "Q_zz": r - 1.2 + 0.0}  # Q_zz - Q_rr = 2 (r - 1.2)
+    r_ring, core, rings = saturn.ring_observables(profile, q_e=0.5)
+    assert rings == 1 and r_ring == pytest.approx(1.2, abs=1e-12)
+    assert core == pytest.approx(0.25, abs=1e-12)  # |2 (r - 1.2)| < q_e / 2 on (1.075, 1.325)
+
+
+QUICK = dict(radius_over_coherence=5.0, outer_radius=5.0, cells_per_coherence=1.0, theta_cells_per_coherence=0.5)
+
+
+def test_saturn_ring_forms_on_the_equator_and_lowers_the_energy():
+    res = saturn.solve(SaturnProblem(**QUICK))
+    assert res.rings == 1
+    assert 1.0 < res.r_ring < 1.3
+    assert res.F < res.F_initial
+    assert 0.0 < res.core_size < 0.5
+
+
+def test_finite_anchoring_tends_to_strong_and_weak_anchoring_pulls_the_ring_in():
+    strong = saturn.solve(SaturnProblem(**QUICK)).r_ring
+    stiff = saturn.solve(SaturnProblem(**QUICK, anchoring="finite", W_s=1e4)).r_ring
+    weak = saturn.solve(SaturnProblem(**QUICK, anchoring="finite", W_s=3.0))
+    assert stiff == pytest.approx(strong, rel=2e-3)
+    assert weak.F_surface > 0.0
+    assert not weak.rings == 1 or weak.r_ring < strong
+
+
+def test_core_finder_sees_both_cores_of_the_initial_field():
+    p = DefectProblem(d0=8.0, domain_half=16.0, cells_per_coherence=1.0)
+    system_mesh = defects.mesh_for(p)
+    from reference_solver.skfem.full_model import FullModel
+    from lcverify.model.terms import Terms
+
+    system = FullModel(system_mesh, defects.coefficients(p), "planar", ("nematic",), Terms.none())
+    S = system.S
+    b = S.bases["q0"]
+    q = defects.initial_q(b.doflocs[0], b.doflocs[1], p.d0, 0.8)
+    x = S.join({"q0": q[0], "q1": q[1], "q2": q[2]})
+    cores = defects.core_finder(S, p)(x)
+    assert len(cores) == 2
+    assert cores[0] == pytest.approx(-4.0, abs=1.0 / p.cells_per_coherence)
+    assert cores[1] == pytest.approx(4.0, abs=1.0 / p.cells_per_coherence)
+
+
+def test_one_constant_rate():
+    assert defects.one_constant_rate(math.e**2, 1.0) == pytest.approx(-4.0)
+
+
+@pytest.mark.slow
+def test_small_pair_annihilates_symmetrically_without_flow():
+    p = DefectProblem(d0=6.0, domain_half=18.0, cells_per_coherence=1.0, dt_max=0.2, t_end=100.0)
+    table, cost = defects.solve(p)
+    assert math.isfinite(cost["annihilation_time"])
+    a = approach(table, p.d0)
+    assert a["speed_ratio"] == pytest.approx(1.0, abs=0.05)
+    assert abs(cost["annihilation_place"]) < 0.05 * p.d0
+
+
+def test_defect_scene_refuses_bad_settings():
+    from lcverify.errors import SettingError
+
+    scene = get("defect-annihilation")
+    with pytest.raises(SettingError, match="d0"):
+        scene.resolve({"d0": "1"})
+    with pytest.raises(SettingError, match="boundary"):
+        scene.resolve({"boundary": "open"})
