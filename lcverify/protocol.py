@@ -214,3 +214,66 @@ class DefectProblem:
     dt_max: float = 2.0
     rtol: float = 1e-3
     boundary: str = "dirichlet"
+
+
+@dataclass(frozen=True)
+class EnergyProblem:
+    """A subsystem whose continuous model dissipates its free energy, on the unit square with
+    walls (no slip; natural conditions for phi, mu, Q), from smooth non-equilibrium data, by
+    implicit Euler with a constant step: ``ch`` (Cahn-Hilliard), ``q`` (the Q gradient flow),
+    ``chns`` (Cahn-Hilliard-Navier-Stokes, uniform density), ``q-flow`` (Q with flow, phi = -1).
+    The implementation returns a table per step with t, F (and F_m, F_LdG, F_e, F_a, F_kin),
+    D (and D_CH, D_visc, D_Q) and residual = (F^{n+1} - F^n)/dt + D^{n+1}, and a cost dict.
+    """
+
+    subsystem: str
+    coefficients: object
+    cells: int = 8
+    dt: float = 0.01
+    t_end: float = 0.2
+
+
+@dataclass(frozen=True)
+class NematicDropProblem:
+    """A drop retracting with one phase nematic (Qiu, Feng & Loudet 2021, Sec. III, Fig. 3).
+
+    ``parameters``: the SI values of :class:`lcverify.model.Parameters` (a preset with eps, gamma,
+    sigma replaced as the scene chooses), as ``(name, value)`` pairs. Units of everything else:
+    length R, time eta_i R / sigma, energy L1 R (the paper's). ``drop``: which phase is the drop
+    ("nematic": a nematic drop in an isotropic host, "isotropic": the inverse); ``anchoring``:
+    "planar" or "homeotropic"; ``director``: the initial alignment of Q = q_e (e e - I/3),
+    "vertical" (e along x1: y or z) or "horizontal" (along x0 = x, planar only). A nematic host
+    has the far field q_e (e_1 e_1 - I/3) on the outer walls. The drop starts as the ellipse
+    (spheroid) x0^2/a0^2 + x1^2/b0^2 = 1 at rest in the quarter [0, L]^2 (symmetry on x0 = 0 and
+    x1 = 0, free-slip walls at L). ``threshold``: (phi_c, d) of Sec. II D. ``newtonian``: the N/N
+    baseline, the same problem with both fluids Newtonian (no Q).
+
+    The implementation returns (table, cost): the table has one row per output time with
+    columns t, a, b (phi = 0 on the x0 and x1 axes), D = (b - a)/(b + a), volume, F_m, F_LdG, F_e,
+    F_a, F (eq. 29, whole domain), cores (defect cores in the quarter), core_x0, core_x1, d_s
+    (the core nearest the interface and its distance to phi = 0); cost has dofs, steps,
+    wall_seconds, linear_solver.
+    """
+
+    geometry: str
+    drop: str
+    anchoring: str
+    parameters: tuple
+    director: str = "vertical"
+    a0: float = 0.8
+    b0: float = 1.25
+    domain_half: float = 5.0
+    t_end: float = 10.0
+    cells_per_eps: float = 2.0
+    fine_extent: float = 1.6  # the uniformly fine square [0, fine_extent]^2, in R
+    growth: float = 1.3
+    rtol: float = 1e-3
+    dt0: float = 1e-3
+    dt_max: float = 2.0
+    threshold: tuple = (0.9, 0.05)
+    newtonian: bool = False
+
+    def cahn(self) -> float:
+        """eps / R."""
+        values = dict(self.parameters)
+        return values["eps"] / values["R"]

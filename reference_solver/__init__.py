@@ -36,6 +36,12 @@ class ReferenceImplementation:
 
         return solve(problem, progress=progress)
 
+    @staticmethod
+    def solve_energy(problem, progress=None):
+        from reference_solver.skfem.energy import solve
+
+        return solve(problem, progress=progress)
+
 
 def make_solver() -> ReferenceImplementation:
     return ReferenceImplementation()

@@ -21,7 +21,9 @@ def test_ring_observables_interpolate_the_sign_change():
     assert core == pytest.approx(0.25, abs=1e-12)  # |2 (r - 1.2)| < q_e / 2 on (1.075, 1.325)
 
 
-QUICK = dict(radius_over_coherence=5.0, outer_radius=5.0, cells_per_coherence=1.0, theta_cells_per_coherence=0.5)
+QUICK = dict(
+    radius_over_coherence=5.0, outer_radius=5.0, cells_per_coherence=1.0, theta_cells_per_coherence=0.5
+)
 
 
 def test_saturn_ring_forms_on_the_equator_and_lowers_the_energy():
@@ -44,8 +46,8 @@ def test_finite_anchoring_tends_to_strong_and_weak_anchoring_pulls_the_ring_in()
 def test_core_finder_sees_both_cores_of_the_initial_field():
     p = DefectProblem(d0=8.0, domain_half=16.0, cells_per_coherence=1.0)
     system_mesh = defects.mesh_for(p)
-    from reference_solver.skfem.full_model import FullModel
     from lcverify.model.terms import Terms
+    from reference_solver.skfem.full_model import FullModel
 
     system = FullModel(system_mesh, defects.coefficients(p), "planar", ("nematic",), Terms.none())
     S = system.S

@@ -5,6 +5,7 @@ from __future__ import annotations
 from lcverify.scenes.anchoring_mappings import AnchoringMappings
 from lcverify.scenes.base import Scene, SettingError, Verdict
 from lcverify.scenes.defect_annihilation import SCENES as DEFECT_SCENES
+from lcverify.scenes.energy_decay import SCENES as ENERGY_SCENES
 from lcverify.scenes.mms_chns import SCENES as MMS_CHNS_SCENES
 from lcverify.scenes.mms_nematic import SCENES as MMS_NEMATIC_SCENES
 from lcverify.scenes.mms_scalar import SCENES as MMS_SCALAR_SCENES
@@ -41,6 +42,7 @@ for _scene in (
     + STATIC_DROP_SCENES
     + SATURN_SCENES
     + DEFECT_SCENES
+    + ENERGY_SCENES
 ):
     register(_scene)
 

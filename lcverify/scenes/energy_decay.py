@@ -1,0 +1,146 @@
+r"""energy-decay-*: the discrete free energy falls and its budget closes as dt -> 0.
+
+Four subsystems whose continuous model dissipates its free energy
+(:class:`lcverify.protocol.EnergyProblem`, unit square with walls, smooth non-equilibrium data,
+implicit Euler, dt = 0.02 / 2^k, k = 0..3, to t = 0.2):
+
+* ``energy-decay-ch``: Cahn-Hilliard, dF_m/dt = -gamma int |grad mu|^2;
+* ``energy-decay-q``: the Q gradient flow, d(F_LdG + F_e)/dt = -(1/Gamma) int |d_t Q|^2;
+* ``energy-decay-chns``: Cahn-Hilliard-Navier-Stokes (uniform density, no gravity),
+  d(F_m + F_kin)/dt = -gamma int |grad mu|^2 - int 2 eta D:D;
+* ``energy-decay-q-flow``: Q with flow at phi = -1 (advection, co-rotation, the nematic stress,
+  inertia), d(F_LdG + F_e + F_kin)/dt = -Gamma int H:H - int 2 eta D:D. The co-rotation S
+  and the nematic stress tau_n exchange energy between order and flow; the budget closes only
+  if the two are each other's adjoint, so this checks the coupling's structure (with S
+  switched off and tau_n kept, the residual stays at 12-18 % of the dissipation whatever dt).
+
+Checks: F(t^{n+1}) <= F(t^n) at every step of every run; the budget residual
+r = (F^{n+1} - F^n)/dt + D^{n+1}, its maximum over the second half of the run relative to the
+dissipation there, falls at order >= 1 - 0.15 (implicit Euler is first order) on the last pair.
+The first half is left out: the initial layer of the non-equilibrium data is stiff, and there
+the closure converges more slowly (order 0.5-0.9 measured), as expected of implicit Euler on a
+stiff transient.
+
+Cost at level 0: seconds each (q-flow about 1 minute).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from lcverify.convergence import judge_order
+from lcverify.protocol import EnergyProblem, load
+from lcverify.runs import Cost, Run, Timer
+from lcverify.scenes.base import Scene, Setting
+
+ORDER_TOL = 0.15
+DT0 = 0.02
+T_END = 0.2
+
+
+def coefficients(subsystem: str):
+    """The mms-full coefficients with uniform density and no gravity (so the kinetic energy is
+    the only other reservoir); CHNS with a slower Cahn-Hilliard and a thinner fluid, so that
+    the capillary force drives a flow that matters in the budget."""
+    from lcverify.scenes.mms_nematic import coefficients as full
+
+    c = full().with_(rho_n=1.0, rho_i=1.0, g=0.0)
+    if subsystem == "chns":
+        c = c.with_(gamma=0.005, eta_i=0.05, eta_n=0.05)
+    return c
+
+
+class EnergyDecay(Scene):
+    max_level = 1
+    problem_kind = "energy"
+    subsystem = ""
+
+    settings = {
+        "solver": Setting(
+            "reference_solver.skfem.energy:solve",
+            "implementation: package.module:callable taking an EnergyProblem",
+        ),
+        "cells": Setting(8, "cells per side of the unit square", low=2, high=64),
+    }
+
+    def check_names(self, settings):
+        return ["free energy non-increasing at every step", "energy budget closes at order 1 in dt"]
+
+    def run(self, level, settings, progress=None, workdir=None):
+        self.check_level(level)
+        solve = load(settings["solver"])
+        cost, rows, last = Cost(), [], None
+        with Timer(cost):
+            for k in range(4 + level):
+                dt = DT0 / 2**k
+                table, c = solve(
+                    EnergyProblem(self.subsystem, coefficients(self.subsystem), settings["cells"], dt, T_END),
+                    progress=progress,
+                )
+                cost.dofs += int(c["dofs"])
+                cost.steps += int(c["steps"])
+                cost.newton_iterations += int(c.get("newton_iterations", 0))
+                late = table[table.t > T_END / 2 + 1e-12]
+                rows.append(
+                    {
+                        "dt": dt,
+                        "max_increase": float(np.diff(table.F.values).max()),
+                        "late_residual": float(np.abs(late.residual).max() / late.D.max()),
+                        "closure": float(
+                            abs(table.F.iloc[-1] - table.F.iloc[0] + dt * table.D.iloc[1:].sum())
+                            / (table.F.iloc[0] - table.F.iloc[-1])
+                        ),
+                        "F_start": float(table.F.iloc[0]),
+                        "F_end": float(table.F.iloc[-1]),
+                        "max_D_visc_over_D": float((table.D_visc / table.D).max()),
+                        "wall_seconds": float(c["wall_seconds"]),
+                    }
+                )
+                last = table
+        return Run(self.name, level, settings, last, cost, tables={"budget": pd.DataFrame(rows)})
+
+    def checks(self, run):
+        lad = run.tables["budget"]
+        worst = float(lad.max_increase.max())
+        p, ok, rule = judge_order(lad.dt, lad.late_residual, 1.0, ORDER_TOL, "min")
+        return [
+            self.verdict(
+                "free energy non-increasing at every step",
+                worst,
+                0.0,
+                0.0,
+                worst <= 0.0,
+                f"largest F^(n+1) - F^n over {len(lad)} runs (dt {lad.dt.max():g} .. {lad.dt.min():g})",
+            ),
+            self.verdict(
+                "energy budget closes at order 1 in dt",
+                p,
+                1.0,
+                ORDER_TOL,
+                ok,
+                f"{rule}; relative residual over t > {T_END / 2:g}: "
+                + ", ".join(f"{v:.3e}" for v in lad.late_residual),
+            ),
+        ]
+
+    def report_section(self, run, out_dir):
+        from lcverify.report import markdown_table
+
+        return "## Budget over the dt ladder\n\n" + markdown_table(run.tables["budget"]) + "\n"
+
+
+def _scene(subsystem, summary):
+    cls = type(f"EnergyDecay_{subsystem}", (EnergyDecay,), {})
+    cls.name, cls.subsystem, cls.summary = f"energy-decay-{subsystem}", subsystem, summary
+    return cls()
+
+
+SCENES = [
+    _scene("ch", "Cahn-Hilliard: discrete energy falls, budget with gamma |grad mu|^2 closes at O(dt)"),
+    _scene("q", "Q gradient flow: discrete energy falls, budget with |d_t Q|^2 / Gamma closes at O(dt)"),
+    _scene(
+        "chns", "Cahn-Hilliard-Navier-Stokes: energy falls, budget with capillary and viscous dissipation"
+    ),
+    _scene("q-flow", "Q with flow: energy falls, budget closes only if co-rotation and nematic stress match"),
+]

@@ -1,0 +1,187 @@
+r"""Free energy (29), kinetic energy and dissipation of a FullModel state, and budget runs.
+
+Energies (quarter-free, whole domain, weight w = 1 or 2 pi r):
+
+    F_m = int f_m,  F_LdG = int c f_LdG(Q),  F_e = int c f_e(grad Q),  F_a = int f_a,
+    F_kin = int rho |v|^2 / 2,
+
+with c the nematic concentration. Dissipation rates the continuous model implies when the
+chemical potential is the full variational one (here: each subsystem where eq. (10) is exact,
+i.e. no nematic phase in mu, or phi fixed):
+
+    D_CH = gamma int |grad mu|^2,   D_visc = int 2 eta(phi) D : D,
+    D_Q = Gamma int H : H = (1/Gamma) int |d_t Q|^2 without flow (d_t Q = Gamma H).
+
+Budget of a step of implicit Euler: r = (F^{n+1} - F^n)/dt + D^{n+1}, which vanishes as
+dt -> 0 (O(dt)); with flow, H is the carried field and D_Q = Gamma int H:H.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+import skfem
+
+from lcverify import model as m
+from lcverify.model import tensor as T
+from lcverify.model.free_energy import THIRD_AXIS
+from lcverify.model.terms import Terms
+from lcverify.protocol import EnergyProblem
+from reference_solver.skfem import reduced
+from reference_solver.skfem.chns import StepContext
+from reference_solver.skfem.full_model import DYNAMIC, GROUPS, FullModel
+from reference_solver.skfem.newton import newton
+
+SUBSYSTEMS = {
+    # name: (modules, term switches on)
+    "ch": (("phase",), ()),
+    "q": (("nematic",), ()),
+    "chns": (("flow", "phase"), ("advect_phi", "korteweg", "inertia")),
+    "q-flow": (("flow", "nematic"), ("advect_Q", "corotation", "nematic_stress", "inertia")),
+}
+
+
+def state_fields(system, x):
+    """phi, grad phi, v, grad v, Q, grad Q, H at the quadrature points (absent: defaults)."""
+    S, geo = system.S, system.geo
+    U = S.interpolate(x)
+    r = S.x[0]
+    zero = 0.0 * r
+    out = {}
+    if "phi" in U:
+        out["phi"], out["grad_phi"] = U["phi"][0], [U["phi"][1], U["phi"][2], zero]
+        out["mu"], out["grad_mu"] = U["mu"][0], [U["mu"][1], U["mu"][2], zero]
+    else:
+        out["phi"], out["grad_phi"] = zero + system.phi_constant, [zero] * 3
+    if "v0" in U:
+        out["v"], out["grad_v"] = reduced.vector(
+            [U["v0"][0], U["v1"][0]], [U["v0"][1], U["v1"][1]], [U["v0"][2], U["v1"][2]], geo, r
+        )
+    if "q0" in U:
+        comps = [U[k] for k in GROUPS["Q"]]
+        out["Q"], out["grad_Q"] = reduced.tensor(
+            [f[0] for f in comps], [f[1] for f in comps], [f[2] for f in comps], geo, r
+        )
+    if "h0" in U:
+        out["H"] = reduced.tensor([U[k][0] for k in GROUPS["H"]], [zero] * 3, [zero] * 3, geo, r)[0]
+    return out
+
+
+def energies(system, x) -> dict:
+    c = system.c
+    f = state_fields(system, x)
+    wdx = system.system.w
+    conc = m.nematic_concentration(f["phi"], system.threshold)
+    out = {"F_m": 0.0, "F_LdG": 0.0, "F_e": 0.0, "F_a": 0.0, "F_kin": 0.0}
+    if "mu" in f:
+        out["F_m"] = float(np.sum(m.mixing_energy_density(f["phi"], f["grad_phi"], c) * wdx))
+    if "Q" in f:
+        out["F_LdG"] = float(np.sum(conc * m.ldg_energy_density(f["Q"], c) * wdx))
+        out["F_e"] = float(np.sum(conc * m.elastic_energy_density(f["grad_Q"], c) * wdx))
+        a = m.anchoring_energy_density(f["Q"], f["grad_phi"], system.c_anchor, system.anchoring, THIRD_AXIS)
+        out["F_a"] = float(np.sum(a * wdx))
+    if "v" in f:
+        rho = m.density(f["phi"], system.c_rho)
+        out["F_kin"] = float(np.sum(0.5 * rho * T.dot(f["v"], f["v"]) * wdx))
+    out["F"] = sum(out[k] for k in ("F_m", "F_LdG", "F_e", "F_a", "F_kin"))
+    return out
+
+
+def dissipation(system, x, x_old, dt) -> dict:
+    c = system.c
+    f = state_fields(system, x)
+    wdx = system.system.w
+    out = {"D_CH": 0.0, "D_visc": 0.0, "D_Q": 0.0}
+    if "mu" in f:
+        out["D_CH"] = float(np.sum(c.gamma * T.dot(f["grad_mu"], f["grad_mu"]) * wdx))
+    if "v" in f:
+        D = m.rate_of_strain(f["grad_v"])
+        tau = m.viscous_stress(f["phi"], D, system.c_eta)  # 2 eta(phi) D
+        out["D_visc"] = float(np.sum(T.ddot(tau, D) * wdx))
+    if "H" in f:
+        out["D_Q"] = float(np.sum(c.Gamma * T.ddot(f["H"], f["H"]) * wdx))
+    elif "Q" in f:
+        g = state_fields(system, x_old)
+        dQ = T.scale(1.0 / dt, T.sub(f["Q"], g["Q"]))
+        out["D_Q"] = float(np.sum(T.ddot(dQ, dQ) / c.Gamma * wdx))
+    out["D"] = out["D_CH"] + out["D_visc"] + out["D_Q"]
+    return out
+
+
+def _mesh(n):
+    return skfem.MeshTri.init_tensor(np.linspace(0.0, 1.0, n + 1), np.linspace(0.0, 1.0, n + 1))
+
+
+def initial_state(system):
+    """Smooth, non-equilibrium data: a wavy phi in (-0.6, 0.6), a director turning by up to
+    0.6 rad about x, at rest."""
+    S = system.S
+    parts = {name: np.zeros(S.bases[name].N) for name in S.names}
+    b = S.bases[S.names[0]]
+    x0, x1 = b.doflocs
+    if "phi" in parts:
+        parts["phi"] = 0.6 * np.cos(np.pi * x0) * np.cos(2 * np.pi * x1)
+    if "q0" in parts:
+        th = 0.6 * np.sin(np.pi * x0) * np.sin(np.pi * x1)
+        q_e = system.c.q_e
+        Q = (q_e * (np.cos(th) ** 2 - 1 / 3), q_e * np.cos(th) * np.sin(th), q_e * (np.sin(th) ** 2 - 1 / 3))
+        for k, part in enumerate(reduced.unknown_components(Q, system.geo)):
+            parts[f"q{k}"] = part
+    return S.join(parts)
+
+
+def solve(p: EnergyProblem, progress=None):
+    """(table per step: t, energies, dissipation, budget residual; cost dict)."""
+    start = time.perf_counter()
+    if p.subsystem not in SUBSYSTEMS:
+        raise ValueError(f"subsystem must be one of {sorted(SUBSYSTEMS)}, got {p.subsystem!r}")
+    modules, on = SUBSYSTEMS[p.subsystem]
+    terms = Terms.only(*on) if on else Terms.none()
+    system = FullModel(_mesh(p.cells), p.coefficients, "planar", modules, terms)
+    S = system.S
+    walls = S.mesh.boundary_facets()
+    fixed = []
+    for name in ("v0", "v1"):
+        if name in S.names:
+            fixed.append(S.global_dofs(name, S.bases[name].get_dofs(facets=walls).all()))
+    if "p" in S.names:
+        fixed.append(S.global_dofs("p", [0]))
+    fixed = np.unique(np.concatenate(fixed)) if fixed else np.array([], dtype=int)
+    x = initial_state(system)
+    if "mu" in S.names or "h0" in S.names:  # the auxiliary fields consistent with the data
+        x = _auxiliary(system, x, fixed)
+    rows = [{"t": 0.0, **energies(system, x), **{"D": np.nan}}]
+    steps = int(round(p.t_end / p.dt))
+    iterations = 0
+    for k in range(steps):
+        parts = S.split(x)
+        system.ctx = StepContext(
+            t=(k + 1) * p.dt, dt=p.dt, a0=1.0, history={c: -parts[c] for c in DYNAMIC if c in parts}
+        )
+        x_new, rep = newton(system.residual, system.jacobian, x, fixed)
+        iterations += rep.iterations
+        e, d = energies(system, x_new), dissipation(system, x_new, x, p.dt)
+        rows.append({"t": (k + 1) * p.dt, **e, **d, "residual": (e["F"] - rows[-1]["F"]) / p.dt + d["D"]})
+        x = x_new
+        if progress and (k + 1) % 20 == 0:
+            progress(f"{p.subsystem} dt {p.dt:g}: step {k + 1}/{steps}, F {e['F']:.6g}")
+    cost = {
+        "dofs": S.N,
+        "steps": steps,
+        "newton_iterations": iterations,
+        "wall_seconds": time.perf_counter() - start,
+    }
+    return pd.DataFrame(rows), cost
+
+
+def _auxiliary(system, x, fixed):
+    """Solve the steady equations of mu and H (dynamic fields frozen) for consistent data."""
+    S = system.S
+    aux = [c for c in ("mu", "h0", "h1", "h2") if c in S.names]
+    inside = np.concatenate([np.arange(*S.offsets[c]) for c in aux])
+    frozen = np.union1d(fixed, np.setdiff1d(np.arange(S.N), inside))
+    system.ctx = StepContext()
+    x, _ = newton(system.residual, lambda y: system.jacobian(y, aux), x, frozen)
+    return x
