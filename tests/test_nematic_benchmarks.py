@@ -82,3 +82,33 @@ def test_defect_scene_refuses_bad_settings():
         scene.resolve({"d0": "1"})
     with pytest.raises(SettingError, match="boundary"):
         scene.resolve({"boundary": "open"})
+
+
+SHORT = DefectProblem(d0=6.0, domain_half=12.0, cells_per_coherence=1.0, dt_max=0.2, t_end=3.0)
+
+
+def test_defect_run_is_deterministic_and_resumes_from_its_checkpoint(tmp_path, monkeypatch):
+    """Same problem twice: the same cores to round-off. Killed after 25 steps and rerun with the
+    checkpoint: the resumed run ends with the observables of the uninterrupted one."""
+    ref, _ = defects.solve(SHORT)
+    again, _ = defects.solve(SHORT)
+    np.testing.assert_allclose(again.values, ref.values, rtol=1e-10, atol=1e-12)
+
+    from reference_solver.skfem import stepper
+
+    original = stepper.save_checkpoint
+    calls = {"n": 0}
+
+    def save_then_die(*args, **kwargs):
+        original(*args, **kwargs)
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt("killed")
+
+    monkeypatch.setattr(stepper, "save_checkpoint", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        defects.solve(SHORT, checkpoint=str(tmp_path / "pair.npz"))
+    monkeypatch.setattr(stepper, "save_checkpoint", original)
+    resumed, cost = defects.solve(SHORT, checkpoint=str(tmp_path / "pair.npz"))
+    assert len(list(tmp_path.glob("pair-*.npz"))) == 1
+    np.testing.assert_allclose(resumed.values, ref.values, rtol=1e-8, atol=1e-10)

@@ -130,6 +130,85 @@ class EnergyDecay(Scene):
         return "## Budget over the dt ladder\n\n" + markdown_table(run.tables["budget"]) + "\n"
 
 
+GAMMAS = (0.05, 0.0125, 0.003125)
+
+
+class EnergyBudgetFull(EnergyDecay):
+    """energy-budget-full: the full model, where eq. (10) keeps the nematic energy out of mu.
+
+    Then no exact energy law holds: the missing power is about -gamma int grad mu_nem . grad mu,
+    mu_nem = dF_nem/dphi (concentration, anchoring), so the residual should not vanish as
+    dt -> 0 and should fall with the mobility. Measured over gamma = 0.05, 0.0125, 0.003125 at
+    dt = 0.005 and 0.0025 (t <= 0.1, the same data as energy-decay-q-flow plus a wavy phi).
+    Checks: the residual is a model effect (halving dt changes it by less than 25 %), and it
+    falls as gamma falls; the fitted exponent of residual against gamma is reported.
+    """
+
+    name = "energy-budget-full"
+    summary = "full model: the budget residual left by the simplified mu of eq. (10), against gamma"
+    subsystem = "full"
+    max_level = 0
+
+    def check_names(self, settings):
+        return ["budget residual is not a time-step error", "budget residual falls with gamma"]
+
+    def run(self, level, settings, progress=None, workdir=None):
+        self.check_level(level)
+        solve = load(settings["solver"])
+        cost, rows = Cost(), []
+        with Timer(cost):
+            for gamma in GAMMAS:
+                for dt in (0.005, 0.0025):
+                    c = coefficients("q-flow").with_(gamma=gamma)
+                    table, info = solve(
+                        EnergyProblem("full", c, settings["cells"], dt, 0.1), progress=progress
+                    )
+                    cost.dofs += int(info["dofs"])
+                    cost.steps += int(info["steps"])
+                    late = table[table.t > 0.05 + 1e-12]
+                    rows.append(
+                        {
+                            "gamma": gamma,
+                            "dt": dt,
+                            "late_residual": float(np.abs(late.residual).max() / late.D.max()),
+                            "max_increase": float(np.diff(table.F.values).max()),
+                            "wall_seconds": float(info["wall_seconds"]),
+                        }
+                    )
+        return Run(
+            self.name, level, settings, pd.DataFrame(rows), cost, tables={"budget": pd.DataFrame(rows)}
+        )
+
+    def checks(self, run):
+        lad = run.tables["budget"]
+        fine = lad[lad.dt == lad.dt.min()].sort_values("gamma")
+        coarse = lad[lad.dt == lad.dt.max()].sort_values("gamma")
+        change = float((np.abs(fine.late_residual.values / coarse.late_residual.values - 1.0)).max())
+        res = fine.late_residual.values
+        slope = float(np.polyfit(np.log(fine.gamma.values), np.log(res), 1)[0])
+        falls = bool(np.all(np.diff(res) > 0))  # sorted by increasing gamma
+        return [
+            self.verdict(
+                "budget residual is not a time-step error",
+                change,
+                0.0,
+                0.25,
+                change <= 0.25,
+                "largest relative change of the residual when dt halves (0.005 -> 0.0025)",
+            ),
+            self.verdict(
+                "budget residual falls with gamma",
+                slope,
+                0.0,
+                0.0,
+                falls,
+                "relative residual at gamma "
+                + ", ".join(f"{g:g}: {v:.3e}" for g, v in zip(fine.gamma, res))
+                + f"; fitted exponent {slope:.2f}",
+            ),
+        ]
+
+
 def _scene(subsystem, summary):
     cls = type(f"EnergyDecay_{subsystem}", (EnergyDecay,), {})
     cls.name, cls.subsystem, cls.summary = f"energy-decay-{subsystem}", subsystem, summary
@@ -143,4 +222,5 @@ SCENES = [
         "chns", "Cahn-Hilliard-Navier-Stokes: energy falls, budget with capillary and viscous dissipation"
     ),
     _scene("q-flow", "Q with flow: energy falls, budget closes only if co-rotation and nematic stress match"),
+    EnergyBudgetFull(),
 ]

@@ -109,7 +109,8 @@ def core_finder(S, p: DefectProblem, samples: int = 2000):
 
 def solve(p: DefectProblem, progress=None, checkpoint=None):
     """(observables table, cost dict): t, x_minus, y_minus, x_plus, y_plus, d per accepted step
-    until annihilation; cost with the annihilation time and place."""
+    until annihilation; cost with the annihilation time and place. ``checkpoint``: a file name
+    (the problem's fingerprint is added); written every 10 steps, resumed from when it exists."""
     start = time.perf_counter()
     c = coefficients(p)
     mesh = mesh_for(p)
@@ -145,6 +146,19 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
             {"t": t, "x_minus": minus, "y_minus": 0.0, "x_plus": plus, "y_plus": 0.0, "d": plus - minus}
         )
 
+    def payload(saved=None):
+        """Checkpoint payload: the rows so far and the last core positions (restored on resume)."""
+        if saved is not None:
+            rows[:] = saved["rows"]
+            track["prev"] = tuple(saved["prev"])
+        return {"rows": rows, "prev": list(track["prev"])}
+
+    if checkpoint:
+        import hashlib
+        import os
+
+        stem, ext = os.path.splitext(checkpoint)
+        checkpoint = f"{stem}-{hashlib.sha1(repr(p).encode()).hexdigest()[:12]}{ext or '.npz'}"
     error = np.concatenate([np.arange(*S.offsets[f"q{k}"]) for k in range(3)])
     try:
         stats = integrate(
@@ -162,6 +176,8 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
             dt_max=p.dt_max,
             progress=progress,
             history_fields=tuple(f for f in DYNAMIC if f in S.names),
+            checkpoint=checkpoint,
+            payload=payload,
         )
         steps = stats.accepted
     except _Annihilated:

@@ -40,6 +40,12 @@ SUBSYSTEMS = {
     "q": (("nematic",), ()),
     "chns": (("flow", "phase"), ("advect_phi", "korteweg", "inertia")),
     "q-flow": (("flow", "nematic"), ("advect_Q", "corotation", "nematic_stress", "inertia")),
+    # everything: eq. (10) leaves the nematic energy out of mu, so no exact law is expected
+    "full": (
+        ("flow", "phase", "nematic"),
+        ("advect_phi", "advect_Q", "corotation", "anchoring_field", "korteweg", "nematic_stress")
+        + ("anchoring_stress", "inertia", "viscosity_contrast"),
+    ),
 }
 
 
