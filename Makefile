@@ -8,7 +8,7 @@ setup:
 	@bash scripts/setup_venv.sh
 
 verify: setup
-	$(PY) -m lcverify report --out reports
+	$(PY) -m lcverify report --out reports --jobs 2
 
 test: setup
 	$(PY) -m pytest

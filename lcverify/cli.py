@@ -162,7 +162,7 @@ def cmd_report(args) -> int:
 
     names = args.scenes or scenes.names()
     summary = write_report(
-        args.out, names, level=args.level, progress=_progress(args.quiet), reuse=args.reuse
+        args.out, names, level=args.level, progress=_progress(args.quiet), reuse=args.reuse, jobs=args.jobs
     )
     print(f"wrote {summary}")
     return 0
@@ -228,6 +228,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="rebuild the pages from the runs stored under OUT/data instead of rerunning",
     )
+    r.add_argument("--jobs", type=int, default=1, help="run the scenes in this many worker processes")
     r.set_defaults(func=cmd_report)
     return p
 

@@ -47,14 +47,60 @@ def verdict_table(verdicts) -> str:
     return markdown_table(df)
 
 
+def _run_and_store(name: str, level: int | None, stored: str) -> str:
+    """Worker: run one scene at its report settings and write the Run (a separate process)."""
+    scene = scenes.get(name)
+    lvl = scene.check_level(scene.default_level if level is None else level)
+    run = scene.run(lvl, scene.resolve(scene.report_settings), workdir=stored)
+    run.write(stored)
+    return name
+
+
+def _run_in_workers(names, level, out: Path, jobs: int, progress) -> None:
+    """Run the scenes in ``jobs`` worker processes, the slowest first (by their stored wall
+    time), each with its share of the BLAS threads."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from lcverify.sweep import _threads_per_worker
+
+    def last_wall(name):
+        try:
+            return read_run(out / "data" / name).cost.wall_seconds
+        except Exception:  # no or unreadable stored run: unknown cost, run it early
+            return float("inf")
+
+    ordered = sorted(names, key=last_wall, reverse=True)
+    ctx = multiprocessing.get_context("spawn")
+    with _threads_per_worker(jobs), ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        futures = [pool.submit(_run_and_store, n, level, str(out / "data" / n)) for n in ordered]
+        for done in as_completed(futures):
+            name = done.result()
+            if progress:
+                progress(f"{name}: done")
+
+
 def write_report(
-    out_dir: str | Path, names: list[str], level: int | None = None, progress=None, reuse: bool = False
+    out_dir: str | Path,
+    names: list[str],
+    level: int | None = None,
+    progress=None,
+    reuse: bool = False,
+    jobs: int = 1,
 ) -> Path:
     """Run each scene (or, with ``reuse``, read its stored run from out_dir/data/SCENE) and
-    write the pages."""
+    write the pages. ``jobs`` > 1 runs the scenes in that many worker processes first.
+
+    The summary lists every registered scene: those in ``names`` as just run, the others from
+    their stored runs under out_dir/data (their pages are left as they are), so regenerating a
+    few scenes keeps the rest of the summary.
+    """
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
-    summary_rows, sections = [], []
+    if jobs > 1 and not reuse:
+        _run_in_workers(names, level, out, jobs, progress)
+        reuse = True  # every scene has just been stored: the pages read them back
+    results = {}
     for name in names:
         scene = scenes.get(name)
         lvl = scene.check_level(scene.default_level if level is None else level)
@@ -82,6 +128,16 @@ def write_report(
         sets = "".join(f" --set {k}={v}" for k, v in scene.report_settings.items())
         page.append(f"\nReproduce: `lcverify check {name} --level {lvl}{sets} --json`\n")
         (out / f"{name}.md").write_text("\n".join(page))
+        results[name] = (verdicts, run.cost.wall_seconds)
+    for name in scenes.names():  # the scenes not rerun: from their stored runs
+        stored = out / "data" / name
+        if name not in results and (stored / "run.json").exists():
+            run = read_run(stored)
+            results[name] = (scenes.get(name).checks(run), run.cost.wall_seconds)
+    order = [n for n in scenes.names() if n in results] + [n for n in results if n not in scenes.names()]
+    summary_rows, sections = [], []
+    for name in order:
+        verdicts, wall = results[name]
         for v in verdicts:
             summary_rows.append(
                 {
@@ -90,7 +146,7 @@ def write_report(
                     "status": "PASS" if v.passed else "**FAIL**",
                 }
             )
-        sections.append((name, all(v.passed for v in verdicts), run.cost.wall_seconds))
+        sections.append((name, all(v.passed for v in verdicts), wall))
     prov = provenance()
     lines = [
         "# lcverify verification summary\n",
