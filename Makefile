@@ -3,7 +3,7 @@
 VENV ?= .venv
 PY := $(VENV)/bin/python
 
-.PHONY: setup verify test slow lint benchmark mumps clean
+.PHONY: setup verify test slow lint benchmark mumps dolfinx test-dolfinx clean
 setup:
 	@bash scripts/setup_venv.sh
 
@@ -27,5 +27,13 @@ mumps:
 	apt-get install -y libmumps-seq-dev libopenblas0-pthread
 	$(PY) -m pip install -e '.[mumps]'
 
+# The optional dolfinx backend (Debian's python3-dolfinx, as root) in .venv-dolfinx, and its tests
+# serially and under MPI.
+dolfinx:
+	@bash scripts/setup_dolfinx.sh
+
+test-dolfinx: dolfinx
+	.venv-dolfinx/bin/python -m pytest -m dolfinx tests/test_dolfinx_backend.py
+
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis build *.egg-info
+	rm -rf $(VENV) .venv-dolfinx .pytest_cache .hypothesis build *.egg-info

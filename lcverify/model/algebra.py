@@ -1,13 +1,14 @@
 """Algebra namespaces: the few non-polynomial operations the model needs.
 
 Every model function is written with ``+``, ``-``, ``*`` on scalars, so the same code runs on
-numpy arrays (values at quadrature points), sympy expressions (manufactured solutions) and,
-later, UFL expressions. The handful of other operations (square root, tanh, clipping) go
-through an *algebra*: a small namespace chosen from the inputs or passed explicitly.
+numpy arrays (values at quadrature points), sympy expressions (manufactured solutions) and
+UFL expressions (the dolfinx backend). The handful of other operations (square root, tanh,
+clipping) go through an *algebra*: a small namespace chosen from the inputs or passed explicitly.
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -59,6 +60,19 @@ sympy_algebra = Algebra(
 )
 
 
+@functools.lru_cache(maxsize=1)
+def ufl_algebra() -> Algebra:
+    """UFL's operations (the dolfinx backend); ufl is imported only when a UFL form is built."""
+    import ufl
+
+    def clip(x, lo, hi):
+        return ufl.conditional(ufl.le(x, lo), lo, ufl.conditional(ufl.ge(x, hi), hi, x))
+
+    return Algebra(
+        name="ufl", sqrt=ufl.sqrt, tanh=ufl.tanh, exp=ufl.exp, clip=clip, rational=lambda p, q: p / q
+    )
+
+
 def _leaves(obj):
     if isinstance(obj, (list, tuple)):
         for item in obj:
@@ -77,6 +91,6 @@ def algebra_of(*objs) -> Algebra:
             if isinstance(leaf, sp.Basic):
                 return sympy_algebra
             module = type(leaf).__module__
-            if module.startswith("ufl"):
-                raise NotImplementedError("the UFL algebra ships with the dolfinx backend")
+            if module.startswith(("ufl", "dolfinx")):
+                return ufl_algebra()
     return numpy_algebra

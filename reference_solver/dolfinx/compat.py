@@ -1,0 +1,63 @@
+"""What differs between dolfinx versions, in one place (written against 0.5.2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import ufl
+from dolfinx import fem
+from dolfinx import mesh as dmesh
+from mpi4py import MPI
+
+VERSION = tuple(int(v) for v in __import__("dolfinx").__version__.split(".")[:2])
+
+
+def function_space(domain, degree: int):
+    """Scalar Lagrange space of a degree (0.5: FunctionSpace(mesh, ("CG", k)))."""
+    return fem.FunctionSpace(domain, ("CG", degree))
+
+
+def rectangle(comm, domain, n: int):
+    """Structured n x n triangulation of [a0, a1] x [b0, b1], each square cut along one diagonal
+    (as scikit-fem's MeshTri.init_tensor)."""
+    (a0, a1), (b0, b1) = domain
+    return dmesh.create_rectangle(
+        comm, [np.array([a0, b0]), np.array([a1, b1])], [n, n], dmesh.CellType.triangle, dmesh.GhostMode.none
+    )
+
+
+def boundary_dofs(V, marker):
+    domain = V.mesh
+    facets = dmesh.locate_entities_boundary(domain, domain.topology.dim - 1, marker)
+    return fem.locate_dofs_topological(V, domain.topology.dim - 1, facets)
+
+
+def assemble_scalar(form) -> float:
+    """A functional over the whole (distributed) mesh."""
+    local = fem.assemble_scalar(fem.form(form))
+    return MPI.COMM_WORLD.allreduce(local, op=MPI.SUM) if MPI.COMM_WORLD.size > 1 else local
+
+
+def linear_problem(a, L, bcs):
+    """A direct solve (MUMPS through PETSc)."""
+    from dolfinx.fem.petsc import LinearProblem
+
+    options = {"ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": "mumps"}
+    return LinearProblem(a, L, bcs=bcs, petsc_options=options)
+
+
+def as_ufl(fn, x, t):
+    """A manufactured callable (lcverify's ``to_numpy``, which keeps its sympy expression) as a
+    UFL expression of the spatial coordinate x and the time constant t."""
+    import sympy as sp
+
+    from manufactured.calculus import T
+    from manufactured.geometry import S0, S1
+
+    expr = getattr(fn, "expr", None)
+    if expr is None:
+        raise TypeError(
+            "the dolfinx backend needs manufactured callables with their sympy expression (.expr)"
+        )
+    names = {"sin": ufl.sin, "cos": ufl.cos, "exp": ufl.exp, "sqrt": ufl.sqrt, "tanh": ufl.tanh, "pi": np.pi}
+    names.update({"log": ufl.ln, "Abs": abs})
+    return sp.lambdify((S0, S1, T), expr, modules=[names])(x[0], x[1], t)

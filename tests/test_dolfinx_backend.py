@@ -1,0 +1,109 @@
+"""The dolfinx backend: the model through UFL, the scalar MMS scenes, serial against MPI.
+
+Skipped where dolfinx is absent: `make dolfinx` installs Debian's python3-dolfinx and the
+environment .venv-dolfinx; `make test-dolfinx` runs these tests there.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+dolfinx = pytest.importorskip(
+    "dolfinx", reason="the optional dolfinx backend is not installed (make dolfinx: Debian's python3-dolfinx)"
+)
+pytestmark = pytest.mark.dolfinx
+
+from lcverify import model as m  # noqa: E402
+from lcverify.scenes import get  # noqa: E402
+
+
+def _check(scene, solver):
+    run = get(scene).run(0, get(scene).resolve({"solver": solver}))
+    return run, get(scene).checks(run)
+
+
+@pytest.mark.parametrize("scene", ["mms-poisson-planar", "mms-poisson-axi", "mms-heat-axi"])
+def test_scalar_scenes_pass_on_dolfinx_and_agree_with_skfem(scene):
+    run_d, verdicts = _check(scene, "reference_solver.dolfinx.scalar:solve")
+    assert all(v.passed for v in verdicts), [(v.check, v.value) for v in verdicts if not v.passed]
+    run_s, _ = _check(scene, "reference_solver.skfem.scalar:solve")
+    d, s = run_d.tables["convergence"], run_s.tables["convergence"]
+    # the same structured meshes up to the diagonal each square is cut along: errors agree to
+    # a few per cent, orders to 0.05
+    np.testing.assert_allclose(d["error"].values, s["error"].values, rtol=0.25)
+    both = d["order"].notna() & s["order"].notna()
+    np.testing.assert_allclose(d["order"][both].values, s["order"][both].values, atol=0.05)
+
+
+def test_model_functions_evaluate_on_ufl():
+    """The LdG energy and the molecular field of lcverify.model, built on UFL constants and
+    integrated over the unit square, equal their numpy values."""
+    import ufl
+    from dolfinx import fem
+    from mpi4py import MPI
+
+    from reference_solver.dolfinx import compat
+
+    c = get("mms-full-planar").coefficients()
+    domain = compat.rectangle(MPI.COMM_WORLD, ((0.0, 1.0), (0.0, 1.0)), 2)
+    q = (0.3, -0.1, 0.05)
+    Qn = m.tensor.embed_planar(*q)
+    Qu = m.tensor.embed_planar(*(fem.Constant(domain, v) for v in q))
+    dx = ufl.Measure("dx", domain=domain)
+    f_ufl = compat.assemble_scalar(m.ldg_energy_density(Qu, c) * dx)
+    assert f_ufl == pytest.approx(m.ldg_energy_density(Qn, c), rel=1e-12)
+    Mu, Mn = m.ldg_molecular_field(Qu, c), m.ldg_molecular_field(Qn, c)
+    for i in range(3):
+        for j in range(3):
+            assert compat.assemble_scalar(Mu[i][j] * dx) == pytest.approx(Mn[i][j], rel=1e-12, abs=1e-14)
+    h = m.smoothed_heaviside(fem.Constant(domain, 0.02), 0.05)  # the thresholding's clip in UFL
+    assert compat.assemble_scalar(h * dx) == pytest.approx(
+        m.smoothed_heaviside(np.array(0.02), 0.05), rel=1e-12
+    )
+
+
+MPI_SCRIPT = """
+import json, sys
+from lcverify.scenes import get
+from reference_solver.dolfinx.scalar import solve
+from lcverify.scenes.mms_scalar import _problem_factory
+problem = _problem_factory("poisson-axi", 1.0, False)
+out = []
+for n in (4, 8):
+    r = solve(problem(2, n, False, "BDF2", 0.25, 0.0))
+    out.append([r.l2_error, r.h1_error, r.dofs])
+from mpi4py import MPI
+if MPI.COMM_WORLD.rank == 0:
+    print("RESULT " + json.dumps(out))
+"""
+
+
+@pytest.mark.mpi
+def test_mpi_two_processes_give_the_serial_errors(tmp_path):
+    if shutil.which("mpirun") is None:
+        pytest.skip("mpirun is not installed")
+    script = tmp_path / "mms_mpi.py"
+    script.write_text(MPI_SCRIPT)
+    env = dict(
+        os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1"
+    )
+    results = {}
+    for n in (1, 2):
+        cmd = ["mpirun", "-n", str(n), "--oversubscribe", sys.executable, str(script)]
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT "))
+        results[n] = json.loads(line[len("RESULT ") :])
+    for serial, parallel in zip(results[1], results[2]):
+        assert parallel[2] == serial[2]  # the same global DOFs
+        assert parallel[0] == pytest.approx(serial[0], rel=1e-9)
+        assert parallel[1] == pytest.approx(serial[1], rel=1e-9)
+    assert math.isfinite(results[2][-1][0])
