@@ -107,3 +107,58 @@ def test_mpi_two_processes_give_the_serial_errors(tmp_path):
         assert parallel[0] == pytest.approx(serial[0], rel=1e-9)
         assert parallel[1] == pytest.approx(serial[1], rel=1e-9)
     assert math.isfinite(results[2][-1][0])
+
+
+SATURN = dict(
+    radius_over_coherence=5.0, outer_radius=5.0, cells_per_coherence=1.0, theta_cells_per_coherence=0.5
+)
+
+
+def test_saturn_ring_agrees_with_the_skfem_implementation():
+    """Two implementations of eq. (11)-(12) on the same mesh (different weak-form code, Jacobian,
+    Newton and linear solver): the same ring and energy to the solver tolerance. (This
+    comparison found the reference's far-field condition missing: its outer facets were
+    selected by midpoints, which lie inside the circle.)"""
+    from lcverify.protocol import SaturnProblem
+    from reference_solver.dolfinx import saturn as dolfinx_saturn
+    from reference_solver.skfem import saturn as skfem_saturn
+
+    d = dolfinx_saturn.solve(SaturnProblem(**SATURN))
+    s = skfem_saturn.solve(SaturnProblem(**SATURN))
+    assert d.rings == s.rings == 1
+    assert d.r_ring == pytest.approx(s.r_ring, rel=1e-5)
+    assert d.F == pytest.approx(s.F, rel=1e-6)
+    assert d.F_elastic == pytest.approx(s.F_elastic, rel=1e-6)
+
+
+SATURN_SCRIPT = """
+from mpi4py import MPI
+from lcverify.protocol import SaturnProblem
+from reference_solver.dolfinx.saturn import solve
+r = solve(SaturnProblem(radius_over_coherence=5.0, outer_radius=5.0, cells_per_coherence=1.0,
+                        theta_cells_per_coherence=0.5))
+if MPI.COMM_WORLD.rank == 0:
+    print(f"RESULT {r.r_ring!r} {r.F!r} {r.dofs}")
+"""
+
+
+@pytest.mark.mpi
+def test_saturn_ring_under_mpi_matches_serial(tmp_path):
+    if shutil.which("mpirun") is None:
+        pytest.skip("mpirun is not installed")
+    script = tmp_path / "saturn_mpi.py"
+    script.write_text(SATURN_SCRIPT)
+    env = dict(
+        os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1"
+    )
+    out = {}
+    for n in (1, 2):
+        cmd = ["mpirun", "-n", str(n), "--oversubscribe", sys.executable, str(script)]
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT "))
+        r_ring, F, dofs = line.split()[1:]
+        out[n] = (float(r_ring), float(F), int(dofs))
+    assert out[1][2] == out[2][2]
+    assert out[2][0] == pytest.approx(out[1][0], rel=1e-9)
+    assert out[2][1] == pytest.approx(out[1][1], rel=1e-9)

@@ -90,7 +90,9 @@ def boundary_data(S, p: SaturnProblem, q_e):
     """Fixed DOFs and their values: far field, strong anchoring, axis, symmetry plane."""
     mesh = S.mesh
     b = S.bases["q0"]
-    outer = _facets(mesh, lambda x: np.hypot(x[0], x[1]) > p.outer_radius - 1e-9)
+    # facets are selected by their midpoints, which lie inside the circles they approximate:
+    # the outer ones are the boundary facets beyond the middle radius
+    outer = _facets(mesh, lambda x: np.hypot(x[0], x[1]) > 0.5 * (1.0 + p.outer_radius))
     sphere = _facets(mesh, lambda x: np.hypot(x[0], x[1]) < 1.0 + 1e-9)
     axis = _facets(mesh, lambda x: x[0] < 1e-12)
     plane = _facets(mesh, lambda x: x[1] < 1e-12)

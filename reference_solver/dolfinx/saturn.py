@@ -1,0 +1,201 @@
+r"""The Saturn ring on dolfinx: :class:`lcverify.protocol.SaturnProblem`, strong anchoring.
+
+The same problem, mesh and relaxation as ``reference_solver.skfem.saturn`` (whose docstring
+states the equations); a second, independent implementation for the cross-implementation
+comparison. The weak form is written once more here, but from the same model functions:
+``lcverify.model`` evaluated on UFL (M(Q), the distortional flux) and the reduced Q of
+``reference_solver.skfem.reduced`` (plain arithmetic, so it builds UFL tensors too):
+
+    int [ (Q - Q_old)/dt : Psi - Gamma M(Q) : Psi + Gamma L1 grad Q : grad Psi ] 2 pi r dx = 0
+
+for every Psi = sum_a psi_a B_a, with the full 3x3x3 gradients (hoop entries included). The
+Jacobian is UFL's derivative of the residual; Newton is PETSc's through dolfinx, the linear
+solves MUMPS. Serial or under mpirun: the mesh is built on rank 0 and distributed; the ring
+radius is found on the gathered equator values.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import ufl
+from dolfinx import fem
+from dolfinx import mesh as dmesh
+from mpi4py import MPI
+from petsc4py import PETSc
+
+from lcverify import model as m
+from lcverify.model import tensor as T
+from lcverify.protocol import SaturnProblem, SaturnResult
+from reference_solver.skfem import reduced
+from reference_solver.skfem import saturn as reference
+
+AXI = reduced.AXISYMMETRIC
+
+
+def _mesh(p: SaturnProblem, comm):
+    skm = reference.mesh_for(p)
+    cells = skm.t.T.astype(np.int64) if comm.rank == 0 else np.empty((0, 3), dtype=np.int64)
+    points = skm.p.T if comm.rank == 0 else np.empty((0, 2))
+    element = ufl.VectorElement("Lagrange", "triangle", 1)
+    return dmesh.create_mesh(comm, cells, points, ufl.Mesh(element))
+
+
+def _uniaxial(nr, nz, q_e):
+    return reduced.unknown_components(
+        (q_e * (nr * nr - 1.0 / 3.0), q_e * nr * nz, q_e * (nz * nz - 1.0 / 3.0)), AXI
+    )
+
+
+def solve(p: SaturnProblem, progress=None) -> SaturnResult:
+    if p.anchoring != "strong":
+        raise ValueError("the dolfinx Saturn ring implements strong anchoring only (anchoring='strong')")
+    start = time.perf_counter()
+    comm = MPI.COMM_WORLD
+    c = reference.coefficients(p)
+    domain = _mesh(p, comm)
+    V = fem.FunctionSpace(domain, ufl.VectorElement("CG", domain.ufl_cell(), 2, dim=3))
+    q, q_old = fem.Function(V), fem.Function(V)
+    psi = ufl.TestFunction(V)
+    x = ufl.SpatialCoordinate(domain)
+    r = x[0]
+    dt = fem.Constant(domain, PETSc.ScalarType(1e-3))
+
+    def tensor_of(u):
+        comps = [u[k] for k in range(3)]
+        return reduced.tensor(comps, [ui.dx(0) for ui in comps], [ui.dx(1) for ui in comps], AXI, r)
+
+    Q, GQ = tensor_of(q)
+    Qo, _ = tensor_of(q_old)
+    Psi, GPsi = tensor_of(psi)
+    M = m.ldg_molecular_field(Q, c)
+    flux = m.distortional_flux(1.0, GQ, c)
+    rate = [[(Q[i][j] - Qo[i][j]) / dt - c.Gamma * M[i][j] for j in range(3)] for i in range(3)]
+    integrand = T.ddot(rate, Psi) + c.Gamma * sum(T.ddot(flux[i], GPsi[i]) for i in range(3))
+    dx = ufl.Measure("dx", domain=domain, metadata={"quadrature_degree": 6})
+    F = integrand * 2 * np.pi * r * dx
+    J = ufl.derivative(F, q)
+
+    # initial guess and boundary values, as the reference implementation
+    def guess(X):
+        rho, theta = np.hypot(X[0], X[1]), np.arctan2(X[0], X[1])
+        alpha = theta * rho**-3.0
+        return np.vstack(_uniaxial(np.sin(alpha), np.cos(alpha), c.q_e))
+
+    q.interpolate(guess)
+    bcs = _boundary_conditions(V, domain, p, c.q_e)
+    from dolfinx.fem.petsc import NonlinearProblem, set_bc
+    from dolfinx.nls.petsc import NewtonSolver
+
+    set_bc(q.vector, bcs)  # the guess with the boundary values, as the reference does
+    q.x.scatter_forward()
+    problem = NonlinearProblem(F, q, bcs=bcs, J=J)
+    newton = NewtonSolver(comm, problem)
+    newton.rtol, newton.atol, newton.max_it = 1e-10, 1e-11, 12
+    ksp = newton.krylov_solver
+    ksp.setType("preonly")
+    ksp.getPC().setType("lu")
+    ksp.getPC().setFactorSolverType("mumps")
+    F0 = _energy(Q, GQ, c, domain)
+    steps, iterations, change, dt_value = 0, 0, np.inf, 1e-3
+    while steps < 200:
+        q_old.x.array[:] = q.x.array
+        dt.value = dt_value
+        try:
+            its, converged = newton.solve(q)
+        except RuntimeError:
+            converged = False
+        if not converged:
+            q.x.array[:] = q_old.x.array
+            dt_value /= 4.0
+            continue
+        steps += 1
+        iterations += its
+        local = np.abs(q.x.array - q_old.x.array).max() if q.x.array.size else 0.0
+        change = comm.allreduce(local, op=MPI.MAX) / dt_value
+        if progress and steps % 5 == 0:
+            progress(f"relaxation step {steps}: dt {dt_value:.3g}, |dQ/dt| {change:.3e}")
+        if change < p.tol and dt_value >= 1.0:
+            break
+        if its <= 5:
+            dt_value = min(2 * dt_value, 1e8)
+    F_end = _energy(Q, GQ, c, domain)
+    Fe = _integral(m.elastic_energy_density(GQ, c), domain)
+    Fb = F_end - Fe
+    profile = _equator_profile(V, q, comm)
+    r_ring, core, rings = reference.ring_observables(profile, c.q_e)
+    wall = time.perf_counter() - start
+    dofs = V.dofmap.index_map.size_global * 3
+    return SaturnResult(
+        r_ring, core, rings, F_end, Fe, Fb, 0.0, F0, dofs, steps, iterations, "mumps (PETSc)", wall, profile
+    )
+
+
+def _boundary_conditions(V, domain, p, q_e):
+    fdim = domain.topology.dim - 1
+
+    def facets(marker):
+        return dmesh.locate_entities_boundary(domain, fdim, marker)
+
+    outer = facets(lambda X: np.hypot(X[0], X[1]) > p.outer_radius - 1e-9)
+    sphere = facets(lambda X: np.hypot(X[0], X[1]) < 1.0 + 1e-9)
+    axis = facets(lambda X: X[0] < 1e-12)
+    plane = facets(lambda X: X[1] < 1e-12)
+    far = _uniaxial(0.0, 1.0, q_e)
+    bcs = []
+
+    def fix(k, where, value):
+        Vk, _ = V.sub(k).collapse()
+        g = fem.Function(Vk)
+        g.interpolate(value)
+        dofs = fem.locate_dofs_topological((V.sub(k), Vk), fdim, where)
+        bcs.append(fem.dirichletbc(g, dofs, V.sub(k)))
+
+    for k in range(3):
+        fix(k, outer, lambda X, k=k: np.full(X.shape[1], far[k]))
+        fix(
+            k,
+            sphere,
+            lambda X, k=k: _uniaxial(X[0] / np.hypot(X[0], X[1]), X[1] / np.hypot(X[0], X[1]), q_e)[k],
+        )
+    for k in (0, 1):
+        fix(k, axis, lambda X: np.zeros(X.shape[1]))
+    fix(1, plane, lambda X: np.zeros(X.shape[1]))
+    return bcs
+
+
+def _integral(expr, domain) -> float:
+    x = ufl.SpatialCoordinate(domain)
+    dx = ufl.Measure("dx", domain=domain, metadata={"quadrature_degree": 6})
+    local = fem.assemble_scalar(fem.form(expr * 2 * np.pi * x[0] * dx))
+    return domain.comm.allreduce(local, op=MPI.SUM)
+
+
+def _energy(Q, GQ, c, domain) -> float:
+    Qe = T.embed_axisymmetric(*reduced.frame_components(_uniaxial(0.0, 1.0, c.q_e), AXI))
+    bulk = m.ldg_energy_density(Q, c) - m.ldg_energy_density(Qe, c)
+    return _integral(bulk + m.elastic_energy_density(GQ, c), domain)
+
+
+def _equator_profile(V, q, comm, r_max=3.0):
+    """Q_rr, Q_zz, Q_thth at the P2 nodes on z = 0 (1 <= r <= r_max), gathered on every rank and
+    sampled along each edge by its quadratic (vertex, midpoint, vertex) interpolant."""
+    coords = V.tabulate_dof_coordinates()[:, :2]  # one row per node: the space is blocked by 3
+    owned = V.dofmap.index_map.size_local
+    sel = np.nonzero((np.abs(coords[:owned, 1]) < 1e-12) & (coords[:owned, 0] <= r_max + 1e-9))[0]
+    values = q.x.array.reshape(-1, 3)[sel]
+    local = np.column_stack([coords[sel, 0], values])
+    gathered = np.vstack(comm.allgather(local))
+    gathered = gathered[np.argsort(gathered[:, 0])]
+    r_nodes = gathered[:, 0]
+    Qrr, _, Qzz = reduced.frame_components([gathered[:, 1], gathered[:, 2], gathered[:, 3]], AXI)
+    r, out_rr, out_zz = [], [], []
+    for i in range(0, len(r_nodes) - 2, 2):  # edges: (vertex, midpoint, vertex)
+        rs = np.linspace(r_nodes[i], r_nodes[i + 2], 41)[:-1]
+        for vals, out in ((Qrr, out_rr), (Qzz, out_zz)):
+            coef = np.polyfit(r_nodes[i : i + 3], vals[i : i + 3], 2)
+            out.extend(np.polyval(coef, rs))
+        r.extend(rs)
+    r, out_rr, out_zz = np.array(r), np.array(out_rr), np.array(out_zz)
+    return {"r": r, "Q_rr": out_rr, "Q_zz": out_zz, "Q_thth": -(out_rr + out_zz)}
