@@ -7,7 +7,8 @@ LdG constants in the paper's appendix ratios B = 6A, C = -6A, A = -(a/ell_c)^2 L
 coherence length ell_c = sqrt(L1/|A|). Relaxed by the gradient flow d_t Q = Gamma H to a steady
 state (:class:`lcverify.protocol.SaturnProblem`).
 
-Observables (``observables.csv``, one row per run of the ladder): ``r_ring`` (ring radius / a:
+Observables (``observables.csv``: the steady state of the finest mesh-ladder run; every run of
+the ladders in ``tables/runs.csv``): ``r_ring`` (ring radius / a:
 where the two largest eigenvalues of Q cross on the equator, i.e. Q_zz - Q_rr changes sign,
 interpolated between samples of the finite-element field), ``F`` (free energy above the uniform
 state, in L1 a), ``core_size`` (the width on the equator where |Q_zz - Q_rr| < q_e/2, / a).
@@ -45,6 +46,13 @@ from lcverify.scenes.base import Scene, Setting
 
 CONVERGED = 0.005  # relative change of r_ring between the two finest meshes
 RING_RANGE = (1.0, 1.3)
+
+
+def headline(runs: pd.DataFrame) -> pd.DataFrame:
+    """observables.csv: the steady state (t = 0 stands for it) of the finest mesh-ladder run."""
+    mesh = runs[runs.ladder == "mesh"].sort_values("cells_per_coherence")
+    best = mesh.iloc[-1]
+    return pd.DataFrame([{"t": 0.0, **{k: float(best[k]) for k in ("r_ring", "F", "core_size")}}])
 
 
 class SaturnRing(Scene):
@@ -146,11 +154,11 @@ class SaturnRing(Scene):
                 )
                 if ladder == "mesh" and cpc == meshes[1]:
                     rows.append({**rows[-1], "ladder": "size"})
-        obs = pd.DataFrame(rows)
-        return Run(self.name, level, settings, obs, cost)
+        runs = pd.DataFrame(rows)
+        return Run(self.name, level, settings, headline(runs), cost, tables={"runs": runs})
 
     def checks(self, run):
-        obs = run.observables
+        obs = run.tables["runs"]
         mesh = obs[obs.ladder == "mesh"].sort_values("cells_per_coherence")
         size = obs[obs.ladder == "size"].sort_values("coherence_over_radius")
         out = []
@@ -241,7 +249,7 @@ class SaturnRing(Scene):
 
         from lcverify.report import markdown_table
 
-        obs = run.observables
+        obs = run.tables["runs"]
         size = obs[obs.ladder == "size"].sort_values("coherence_over_radius")
         mesh = obs[obs.ladder == "mesh"].sort_values("cells_per_coherence")
         fig, ax = plt.subplots(1, 2, figsize=(9, 3.6))
