@@ -49,6 +49,15 @@ def solver_for(impl, kind: str):
     return getattr(impl, f"solve_{kind}", None)
 
 
+def resolve(name: str, value: float, minimum: float, what: str) -> None:
+    """Refuse a mesh too coarse for the length it must resolve, before anything runs: a run on
+    it would give a quiet wrong answer (a smeared interface, a core spread over one cell)."""
+    if not value >= minimum:
+        raise SettingError(
+            f"{name} = {value!r}: the mesh is too coarse to resolve {what}; need {name} >= {minimum:g}"
+        )
+
+
 @dataclass(frozen=True)
 class ScalarProblem:
     """[d_t u] - div(kappa grad u) = f on a rectangle, u = exact on the boundary (not the axis).
@@ -152,6 +161,9 @@ class RetractionProblem:
     cells_per_eps: float = 2.0
     rtol: float = 1e-3
 
+    def __post_init__(self):
+        resolve("cells_per_eps", self.cells_per_eps, 1.0, "the interface width eps")
+
 
 @dataclass(frozen=True)
 class SaturnProblem:
@@ -172,6 +184,10 @@ class SaturnProblem:
     ring_zone: float = 0.8  # rho in [1, 1 + ring_zone] is uniformly fine
     theta_cells_per_coherence: float = 1.0  # polar cells per ell_c of arc on the sphere
     tol: float = 1e-6  # steady when max |dQ/dt| < tol
+
+    def __post_init__(self):
+        resolve("cells_per_coherence", self.cells_per_coherence, 1.0, "the coherence length ell_c")
+        resolve("theta_cells_per_coherence", self.theta_cells_per_coherence, 0.5, "ell_c along the sphere")
 
 
 @dataclass(frozen=True)
@@ -215,6 +231,11 @@ class DefectProblem:
     rtol: float = 1e-3
     boundary: str = "dirichlet"
 
+    def __post_init__(self):
+        resolve("cells_per_coherence", self.cells_per_coherence, 1.0, "the defect cores (size ell_c)")
+        if self.d0 < 4.0:
+            raise SettingError(f"d0 = {self.d0!r}: the cores (about 2 ell_c each) must start apart, d0 >= 4")
+
 
 @dataclass(frozen=True)
 class EnergyProblem:
@@ -245,8 +266,9 @@ class NematicDropProblem:
     "vertical" (e along x1: y or z) or "horizontal" (along x0 = x, planar only). A nematic host
     has the far field q_e (e_1 e_1 - I/3) on the outer walls. The drop starts as the ellipse
     (spheroid) x0^2/a0^2 + x1^2/b0^2 = 1 at rest in the quarter [0, L]^2 (symmetry on x0 = 0 and
-    x1 = 0, free-slip walls at L). ``threshold``: (phi_c, d) of Sec. II D. ``newtonian``: the N/N
-    baseline, the same problem with both fluids Newtonian (no Q).
+    x1 = 0, free-slip walls at L; ``wall_phase``: phi natural there, or fixed to the host's value
+    as in the paper). ``threshold``: (phi_c, d) of Sec. II D. ``newtonian``: the N/N baseline,
+    the same problem with both fluids Newtonian (no Q).
 
     The implementation returns (table, cost): the table has one row per output time with
     columns t, a, b (phi = 0 on the x0 and x1 axes), D = (b - a)/(b + a), volume, F_m, F_LdG, F_e,
@@ -266,12 +288,13 @@ class NematicDropProblem:
     t_end: float = 10.0
     cells_per_eps: float = 2.0
     fine_extent: float = 1.6  # the uniformly fine square [0, fine_extent]^2, in R
-    growth: float = 1.3
+    growth: float = 1.4
     rtol: float = 1e-3
     dt0: float = 1e-3
     dt_max: float = 2.0
     threshold: tuple = (0.9, 0.05)
     newtonian: bool = False
+    wall_phase: str = "natural"  # or "fixed": phi = the host's value on the outer walls (the paper)
 
     def cahn(self) -> float:
         """eps / R."""

@@ -160,6 +160,9 @@ class DefectAnnihilation(Scene):
                             k: a.get(k, math.nan)
                             for k in ("speed_ratio", "v_plus", "v_minus", "slope", "linearity", "mean_d")
                         },
+                        "eig_min": c.get("eig_min", math.nan),
+                        "eig_max": c.get("eig_max", math.nan),
+                        "finite": bool(c.get("finite", True)),
                         "wall_seconds": c["wall_seconds"],
                     }
                 )

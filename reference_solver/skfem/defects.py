@@ -131,7 +131,10 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     rows = []
     track = {"prev": (-p.d0 / 2, p.d0 / 2), "end": None}
 
+    bounds = {"eig_min": np.inf, "eig_max": -np.inf, "finite": True}
+
     def on_output(t, x):
+        _track_bounds(S, x, bounds)
         cores = find_cores(x)
         if len(cores) < 2:
             if t > 0:
@@ -200,8 +203,21 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
         "annihilation_time": float("nan") if t_end is None else float(t_end),
         "annihilation_place": place,
         "q_e": c.q_e,
+        **bounds,
     }
     return table, cost
+
+
+def _track_bounds(S, x, bounds) -> None:
+    """Extreme eigenvalues of Q over the nodes (planar: the in-plane 2x2 block and Q_zz; Q is
+    symmetric and traceless by construction) and whether every value is finite."""
+    parts = S.split(x)
+    qxx, qxy, qyy = parts["q0"], parts["q1"], parts["q2"]
+    mean, half = 0.5 * (qxx + qyy), np.sqrt((0.5 * (qxx - qyy)) ** 2 + qxy**2)
+    eig = np.concatenate([mean - half, mean + half, -(qxx + qyy)])
+    bounds["finite"] = bounds["finite"] and bool(np.all(np.isfinite(x)))
+    bounds["eig_min"] = min(bounds["eig_min"], float(np.nanmin(eig)))
+    bounds["eig_max"] = max(bounds["eig_max"], float(np.nanmax(eig)))
 
 
 def _fixed_dofs(S, p: DefectProblem) -> np.ndarray:
