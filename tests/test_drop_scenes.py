@@ -3,11 +3,19 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from lcverify import scenes
-from lcverify.scenes.retraction import fit_decay_time, mobility
-from reference_solver.skfem.drop import axis_crossing, ellipse_phi, graded_coordinates
+from lcverify.convergence import richardson_extrapolate
+from lcverify.scenes.retraction import extrapolate_decay_time, fit_decay_time, mobility
+from reference_solver.skfem.drop import (
+    axis_crossing,
+    band_mesh,
+    ellipse_phi,
+    graded_coordinates,
+    quarter_mesh,
+)
 
 
 def test_fit_decay_time_recovers_an_exponential():
@@ -57,3 +65,89 @@ def test_drop_scene_default_level(name):
     scene = scenes.get(name)
     verdicts = scene.checks(scene.run(0, scene.resolve()))
     assert all(v.passed for v in verdicts), [v for v in verdicts if not v.passed]
+
+
+def _edge_lengths(mesh):
+    p = mesh.p[:, mesh.t]
+    return np.max([np.linalg.norm(p[:, i] - p[:, (i + 1) % 3], axis=0) for i in range(3)], axis=0)
+
+
+def test_band_mesh_is_fine_only_where_the_interface_sweeps():
+    h, r_in, r_out, L = 0.02, 0.75, 1.3, 8.0
+    mesh = band_mesh(h, r_in, r_out, L, h_coarse=0.2, growth=1.4)
+    centre = np.hypot(*mesh.p[:, mesh.t].mean(axis=1))
+    longest = _edge_lengths(mesh)
+    in_band = (centre > r_in + 0.05) & (centre < r_out - 0.05)
+    assert np.all(longest[in_band] <= h * np.sqrt(2) * (1 + 1e-9))  # legs h, hypotenuse h sqrt 2
+    assert longest[centre < 0.5].min() >= 4 * h  # coarse inside the drop
+    assert mesh.p.max() == pytest.approx(L)
+    # conforming: every interior facet has two elements, and the box is covered
+    assert mesh.boundary_facets().size == np.count_nonzero(mesh.f2t[1] < 0)
+    d1, d2 = mesh.p[:, mesh.t[1]] - mesh.p[:, mesh.t[0]], mesh.p[:, mesh.t[2]] - mesh.p[:, mesh.t[0]]
+    area = 0.5 * np.abs(d1[0] * d2[1] - d1[1] * d2[0])
+    assert area.sum() == pytest.approx(L * L)
+    tensor = quarter_mesh(h, r_out, L, 1.4)  # fine on the whole square [0, r_out]^2
+    assert mesh.t.shape[1] < 0.6 * tensor.t.shape[1]
+
+
+def test_extrapolated_decay_time_is_exact_for_the_assumed_error_terms():
+    k0, eps = 1 / 2.1875, np.array([0.08, 0.04, 0.02])
+    k = k0 * (1 - 0.9 * eps + 20 * eps**2)
+    assert extrapolate_decay_time(eps, 1 / k) == pytest.approx(1 / k0, rel=1e-12)
+    # two rungs, first order: the Richardson formula on the rate
+    two = extrapolate_decay_time(eps[1:], 1 / k[1:], orders=(1.0,))
+    assert 1 / two == pytest.approx(richardson_extrapolate(eps[1:], k[1:], 1.0), rel=1e-12)
+    with pytest.raises(ValueError):
+        extrapolate_decay_time([0.04], [2.0])
+    with pytest.raises(ValueError):
+        extrapolate_decay_time([0.04, 0.02], [2.0, math.nan])
+
+
+def _stored_ladder_run(scene, errors, rungs):
+    """A Run as the retraction scene writes it, with exponential D and a synthetic ladder."""
+    from lcverify.runs import Cost, Run
+
+    tau = scene.theory_time(1.0)
+    settings = scene.resolve({"rungs": str(rungs)})
+    t = np.linspace(0, 2.2 * tau, 30)
+    obs = pd.DataFrame({"t": t, "D": 0.05 * np.exp(-t / (tau * (1 + errors[-1]))), "volume": 4.18879})
+    obs["D_theory"] = 0.05 * np.exp(-t / tau)
+    eps = 0.04 * 2.0 ** np.arange(len(errors) - 1, -1, -1)
+    ladder = pd.DataFrame(
+        {
+            "case": [f"cahn {e:g}" for e in eps],
+            "eps": eps,
+            "dofs": 1000,
+            "wall_seconds": 10.0 * 4.0 ** np.arange(len(eps)),
+            "tau": tau * (1 + np.asarray(errors)),
+            "error": errors,
+        }
+    )
+    params = {**settings, "cahn_used": eps[-1], "tau_theory": tau, "factorizations": 1, "rejected_steps": 0}
+    return Run(scene.name, 0, params, obs, Cost(dofs=1000), tables={"ladder": ladder})
+
+
+def test_three_rungs_add_the_extrapolated_check_and_the_cost_figure(tmp_path):
+    from lcverify.report import markdown_table  # noqa: F401  (the report module the section uses)
+
+    scene = scenes.get("newtonian-retraction-axi")
+    assert len(scene.check_names(scene.resolve())) == 2
+    names = scene.check_names(scene.resolve({"rungs": "3"}))
+    # errors with terms in eps and eps^2 in the rate: the extrapolation removes them
+    eps = np.array([0.16, 0.08, 0.04])
+    k = (1 / scene.theory_time(1.0)) * (1 - 0.5 * eps + 3 * eps**2)
+    errors = list(1 / (k * scene.theory_time(1.0)) - 1)
+    run = _stored_ladder_run(scene, errors, 3)
+    verdicts = scene.checks(run)
+    assert [v.check for v in verdicts] == names
+    assert verdicts[-1].passed and abs(verdicts[-1].value / scene.theory_time(1.0) - 1) < 1e-9
+    (tmp_path / "figures").mkdir()
+    page = scene.report_section(run, tmp_path)
+    assert "Speed against error" in page and (tmp_path / "figures" / f"{scene.name}-cost.png").exists()
+
+
+def test_a_ladder_that_does_not_extrapolate_fails_the_check():
+    scene = scenes.get("newtonian-retraction-planar")
+    run = _stored_ladder_run(scene, [0.05, 0.03, 0.02], 3)  # converging to +1.7 %: not theory
+    verdict = scene.checks(run)[-1]
+    assert not verdict.passed and "Richardson" in verdict.detail

@@ -132,8 +132,12 @@ def write_report(
     for name in scenes.names():  # the scenes not rerun: from their stored runs
         stored = out / "data" / name
         if name not in results and (stored / "run.json").exists():
-            run = read_run(stored)
-            results[name] = (scenes.get(name).checks(run), run.cost.wall_seconds)
+            try:
+                run = read_run(stored)
+                results[name] = (scenes.get(name).checks(run), run.cost.wall_seconds)
+            except (ValueError, KeyError) as exc:  # a run of an older scene: left out, and said
+                if progress:
+                    progress(f"{name}: stored run left out of the summary ({exc})")
     order = [n for n in scenes.names() if n in results] + [n for n in results if n not in scenes.names()]
     summary_rows, sections = [], []
     for name in order:

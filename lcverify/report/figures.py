@@ -1,4 +1,5 @@
-"""Figures for the report: log-log convergence plots with fitted slopes."""
+"""Figures for the report: log-log convergence plots with fitted slopes, and error against wall
+seconds (the speed-accuracy front)."""
 
 from __future__ import annotations
 
@@ -75,4 +76,36 @@ def cost_figure(table, path: Path, title: str) -> Path:
     for (field, norm), g in table.groupby(["field", "norm"], sort=False):
         ax.loglog(g["wall_seconds"], g["error"], "o-", label=f"{field} {norm}")
     _style(ax, "wall seconds per run", "error", title)
+    return _save(fig, path)
+
+
+def speed_accuracy_figure(
+    table, path: Path, title: str, label: str = "case", error: str = "error", wall: str = "wall_seconds"
+) -> Path:
+    """|error| against wall seconds, one labelled point per row: the speed-accuracy front.
+
+    Rows are the rungs of a ladder (joined, in order of cost) and derived values such as a
+    Richardson extrapolation (rows whose ``eps`` is 0, drawn apart at the summed cost of the
+    rungs they use). The sign of each error is in its label.
+    """
+    fig, ax = plt.subplots(figsize=(5.6, 4.0), dpi=110)
+    derived = table["eps"].to_numpy(float) == 0 if "eps" in table else np.zeros(len(table), bool)
+    rungs, extra = table[~derived], table[derived]
+    if len(rungs):
+        ax.loglog(rungs[wall], rungs[error].abs(), "o-", label="ladder rungs")
+    if len(extra):
+        ax.loglog(extra[wall], extra[error].abs(), "s", ms=8, label="extrapolated (rungs' summed cost)")
+    for is_derived, (_, row) in zip(derived, table.iterrows()):
+        name = "extrapolated" if is_derived else str(row[label])
+        ax.annotate(
+            f"{name}: {row[error]:+.2%}",
+            (row[wall], abs(row[error])),
+            textcoords="offset points",
+            xytext=(5, 5),
+            fontsize=7,
+        )
+    walls, errs = table[wall].to_numpy(float), table[error].abs().to_numpy(float)
+    ax.set_xlim(walls.min() / 1.5, walls.max() * 4.0)  # room for the labels on the right
+    ax.set_ylim(errs.min() / 2.0, errs.max() * 2.0)
+    _style(ax, "wall seconds", "|relative error|", title)
     return _save(fig, path)

@@ -10,15 +10,27 @@ eta_host R / sigma.
 Measured: a and b from the phi = 0 crossings on the symmetry axes, D(t), the drop volume (for
 the spontaneous shrinkage of Cahn-Hilliard drops). Checks: the decay time from a least-squares
 fit of ln D over t in [0.25 tau, 2 tau] against theory within 3 %, and volume loss below 1 %.
-What separates the computed rate from theory: the interface width and the Cahn-Hilliard
-diffusion (both vanish as cahn -> 0 with gamma ~ eps^2) and the walls (fixed by domain_half).
-Measured with lambda = 1, D0 = 0.05 (relative error of tau): axisymmetric, L = 8: -5.0 %
-(cahn 0.08), +1.0 % (cahn 0.04); planar, L = 10: -2.9 % (0.08), +0.7 % (0.04). The default
-cahn is therefore 0.04, where no cancellation between these errors is needed to pass.
-Cost at the default level on this 2-core machine: about 5.5 min (axi), 7 min (planar).
+With ``rungs`` = n the scene runs cahn 2^(n-1) c, ..., c and judges the finest; with three
+rungs it also extrapolates the rate 1/tau to cahn -> 0 (:func:`extrapolate_decay_time`,
+k(eps) = k_0 + c_1 eps + c_2 eps^2) and judges tau_0 = 1/k_0 within 1 %.
+
+What separates the computed rate from theory (axisymmetric, lambda = 1, D0 = 0.05, L = 8,
+cahn 0.04, relative error of tau; docs/retraction_theory.md, "Cost and accuracy"): the
+interface width, about +4.5 % (the error with the mobility divided by 10 is +4.3 %), the
+Cahn-Hilliard diffusion, about -4.0 % (both vanish as cahn -> 0 with gamma ~ eps^2), the time
+step (dt <= 0.25: -0.6 %), the walls (+0.3 %) and the finite D0 (+0.8 %, O(D0) in this
+geometry). The total, +0.68 %, is therefore a partial cancellation of the width and diffusion
+terms, not a small error of each; over the ladder it is -5.2 % (cahn 0.08), +0.68 % (0.04),
++1.8 % (0.02), not monotone, and the extrapolation of the three is +1.5 % at D0 = 0.05 and
+-0.9 % at D0 = 0.025 (the report's settings). Planar, L = 10: -2.0 %, +0.64 %, +1.0 %,
+extrapolated +0.78 %.
+Cost at the default level on this 2-core machine (band mesh, Jacobian reuse): about 50 s wall
+(axisymmetric, 44 k DOFs), 40 s (planar); the three-rung ladders about 3.5 (axisymmetric) and
+5 minutes (planar).
 Mobility: gamma = gamma_0 (eps/eps_0)^2 with the paper's base point eps_0 = 0.02 R and the
 planar appendix mobility 4e-14 m^2/(Pa s), which is gamma_0 = gamma eta_host / R^2 = 4e-4 in
-these units (stress sigma/R), after Magaletti et al. (2013); docs/retraction_theory.md.
+these units (stress sigma/R), after Magaletti et al. (2013), in both geometries (the
+axisymmetric preset's gamma_0 is ten times smaller); docs/retraction_theory.md.
 """
 
 from __future__ import annotations
@@ -33,8 +45,13 @@ from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
 
 RATE_TOL = 0.03
+#: the fit window of ln D, in units of tau (t_end = 2.2 tau)
+FIT_WINDOW = (0.25, 2.0)
 VOLUME_TOL = 0.01
+EXTRAPOLATED_TOL = 0.01
 EPS0, GAMMA0 = 0.02, 4e-4
+#: the powers of eps in the decay rate's error, leading first (see extrapolate_decay_time)
+RATE_ERROR_ORDERS = (1.0, 2.0)
 
 
 def mobility(cahn: float) -> float:
@@ -69,6 +86,33 @@ def fit_decay_time(t, D, t_lo, t_hi) -> float:
     return -1.0 / slope
 
 
+def extrapolate_decay_time(eps, tau, orders=RATE_ERROR_ORDERS) -> float:
+    r"""tau at eps -> 0 from a cahn ladder: Richardson extrapolation of the decay rate k = 1/tau.
+
+    .. math:: k(\epsilon) = k_0 + \sum_{j=1}^{n-1} c_j\,\epsilon^{p_j}, \qquad \tau_0 = 1/k_0,
+
+    solved exactly on the n finest rungs (n = len(orders) + 1 at most, fewer if the ladder is
+    shorter), p_j = orders[j - 1]. The interface width changes the rate at O(eps); the
+    Cahn-Hilliard diffusion adds 1/tau_D = 5 gamma sigma/R^3 (axisymmetric) with
+    gamma ~ eps^2 (docs/retraction_theory.md), so it is the rate, not tau, whose error has these
+    two terms. Two rungs and p = 1: k_0 = (r k_f - k_c)/(r - 1), r = eps_c/eps_f
+    (:func:`lcverify.convergence.richardson_extrapolate`).
+    """
+    eps, tau = np.asarray(eps, dtype=float), np.asarray(tau, dtype=float)
+    if eps.size != tau.size or eps.size < 2 or not np.all(np.isfinite(tau)) or np.any(tau <= 0):
+        raise ValueError("extrapolate_decay_time: need two or more rungs with finite, positive tau")
+    n = min(eps.size, len(orders) + 1)
+    order = np.argsort(eps)[:n]  # the n finest
+    e, k = eps[order], 1.0 / tau[order]
+    if np.unique(e).size != n:
+        raise ValueError("extrapolate_decay_time: the rungs need distinct eps")
+    A = np.column_stack([np.ones(n)] + [e**p for p in orders[: n - 1]])
+    return float(1.0 / np.linalg.solve(A, k)[0])
+
+
+EXTRAPOLATED_CHECK = "decay time extrapolated to cahn -> 0 against theory"
+
+
 class Retraction(Scene):
     geometry = ""
     max_level = 2
@@ -77,7 +121,10 @@ class Retraction(Scene):
     def check_names(self, settings):
         if settings["baseline"] == "paper":
             return ["D decreases monotonically (N/N baseline)", "drop volume loss"]
-        return ["decay time of D against small-deformation theory", "drop volume loss"]
+        names = ["decay time of D against small-deformation theory", "drop volume loss"]
+        if settings["rungs"] > len(RATE_ERROR_ORDERS):
+            names.append(EXTRAPOLATED_CHECK)
+        return names
 
     settings = {
         "solver": RETRACTION_SOLVER,
@@ -87,6 +134,13 @@ class Retraction(Scene):
         "reynolds": Setting(0.0, "rho sigma R / eta_host^2 (0: Stokes limit)", low=0.0, high=100.0),
         "domain_half": Setting(4.0, "half edge of the box, in R", low=2.0, high=10.0),
         "cells_per_eps": Setting(2.0, "fine-mesh cells per eps", low=0.5, high=8.0),
+        "rungs": Setting(
+            1,
+            "cahn ladder: rungs cahn 2^(rungs-1), ..., cahn (judged: the finest); 3 rungs add the "
+            "check of the extrapolated decay time",
+            low=1,
+            high=4,
+        ),
         "baseline": Setting(
             "small",
             "'small': D0 and reynolds as set; 'paper': the N/N baseline of "
@@ -110,41 +164,97 @@ class Retraction(Scene):
         solve = load(settings["solver"])
         settings = self._baseline(settings)
         tau = self.theory_time(settings["viscosity_ratio"])
-        cahn = settings["cahn"] / 2**level
+        finest = settings["cahn"] / 2**level
+        ladder = [finest * 2**k for k in range(settings["rungs"] - 1, -1, -1)]  # coarse to fine
         t_end = 2.2 * tau
         outputs = ()  # every accepted step is an output time
-        prob = RetractionProblem(
-            self.geometry,
-            settings["D0"],
-            settings["viscosity_ratio"],
-            cahn,
-            mobility(cahn),
-            settings["reynolds"],
-            t_end,
-            outputs,
-            settings["domain_half"],
-            settings["cells_per_eps"],
-        )
-        cost = Cost()
+        cost, rows = Cost(), []
         with Timer(cost):
-            table, c = solve(prob, progress=progress, **_checkpoint(workdir, "retraction"))
-        cost.dofs, cost.steps, cost.newton_iterations = c["dofs"], c["steps"], c["newton_iterations"]
-        cost.linear_solver = c.get("linear_solver", "")
-        cost.wall_seconds = max(cost.wall_seconds, c["wall_seconds"])  # includes time before a resume
+            for cahn in ladder:
+                prob = RetractionProblem(
+                    self.geometry,
+                    settings["D0"],
+                    settings["viscosity_ratio"],
+                    cahn,
+                    mobility(cahn),
+                    settings["reynolds"],
+                    t_end,
+                    outputs,
+                    settings["domain_half"],
+                    settings["cells_per_eps"],
+                )
+                name = "retraction" if len(ladder) == 1 else f"retraction-cahn{cahn:g}"
+                table, c = solve(prob, progress=progress, **_checkpoint(workdir, name))
+                cost.dofs += c["dofs"]
+                cost.steps += c["steps"]
+                cost.newton_iterations += c["newton_iterations"]
+                cost.linear_solver = c.get("linear_solver", "")
+                fitted = fit_decay_time(table.t, table.D, FIT_WINDOW[0] * tau, FIT_WINDOW[1] * tau)
+                rows.append(
+                    {
+                        "case": f"cahn {cahn:g}",
+                        "eps": cahn,
+                        "h": cahn / settings["cells_per_eps"],
+                        "dofs": c["dofs"],
+                        "steps": c["steps"],
+                        "newton_iterations": c["newton_iterations"],
+                        "factorizations": c["factorizations"],
+                        "rejected_steps": c["rejected_steps"],
+                        "resumed": bool(c.get("resumed", False)),
+                        "wall_seconds": c["wall_seconds"],  # includes time before a resume
+                        "tau": fitted,
+                        "error": fitted / tau - 1.0,
+                    }
+                )
+        # a resumed run keeps the wall seconds spent before the checkpoint
+        cost.wall_seconds = max(cost.wall_seconds, sum(r["wall_seconds"] for r in rows))
         table["D_theory"] = settings["D0"] * np.exp(-table["t"] / tau)
+        last = rows[-1]
+        tables = {}
+        if len(rows) > 1:
+            ladder_table = pd.DataFrame(rows)
+            ladder_table["tau_theory"] = tau
+            extra = self._extrapolated(ladder_table, tau)
+            tables["ladder"] = pd.concat([ladder_table, extra], ignore_index=True)
         return Run(
             self.name,
             level,
             {
                 **settings,
-                "cahn_used": cahn,
+                "cahn_used": finest,
                 "tau_theory": tau,
-                "rejected_steps": c["rejected_steps"],
-                "factorizations": c["factorizations"],
-                "resumed_from_checkpoint": bool(c.get("resumed", False)),
+                "rejected_steps": last["rejected_steps"],
+                "factorizations": last["factorizations"],
+                "resumed_from_checkpoint": any(r["resumed"] for r in rows),
             },
             table,
             cost,
+            tables=tables,
+        )
+
+    @staticmethod
+    def _extrapolated(ladder, tau):
+        """The Richardson row(s) of the ladder table: tau at cahn -> 0 and its error, at the
+        summed wall seconds of the rungs it uses."""
+        good = ladder[np.isfinite(ladder["tau"]) & (ladder["tau"] > 0)]
+        if len(good) < 2:
+            return pd.DataFrame()
+        n = min(len(good), len(RATE_ERROR_ORDERS) + 1)
+        used = good.sort_values("eps").iloc[:n]
+        value = extrapolate_decay_time(used["eps"], used["tau"])
+        powers = ", ".join(f"{p:g}" for p in RATE_ERROR_ORDERS[: n - 1])
+        return pd.DataFrame(
+            [
+                {
+                    "case": f"extrapolated ({n} rungs, eps^({powers}))",
+                    "eps": 0.0,
+                    "wall_seconds": float(used["wall_seconds"].sum()),
+                    "dofs": int(used["dofs"].sum()),
+                    "tau": value,
+                    "error": value / tau - 1.0,
+                    "tau_theory": tau,
+                }
+            ]
         )
 
     def _baseline(self, settings):
@@ -176,20 +286,48 @@ class Retraction(Scene):
                     "drop volume loss", loss, 0.0, VOLUME_TOL, loss <= VOLUME_TOL, "|V(t_end)/V(0) - 1|"
                 ),
             ]
-        measured = fit_decay_time(obs.t, obs.D, 0.25 * tau, 2.0 * tau)
+        lo, hi = FIT_WINDOW
+        measured = fit_decay_time(obs.t, obs.D, lo * tau, hi * tau)
         loss = abs(obs.volume.iloc[-1] / obs.volume.iloc[0] - 1.0)
-        return [
+        out = [
             self.within(
                 "decay time of D against small-deformation theory",
                 measured,
                 tau,
                 RATE_TOL,
-                f"fit of ln D on t in [0.25, 2] tau; relative error {abs(measured / tau - 1):.3%}",
+                f"cahn {run.parameters.get('cahn_used', math.nan):g}: fit of ln D on t in "
+                f"[{lo:g}, {hi:g}] tau; relative error {abs(measured / tau - 1):.3%}",
             ),
             self.verdict(
                 "drop volume loss", loss, 0.0, VOLUME_TOL, loss <= VOLUME_TOL, "|V(t_end)/V(0) - 1|"
             ),
         ]
+        if int(run.parameters.get("rungs", 1)) > len(RATE_ERROR_ORDERS):
+            out.append(self._extrapolated_verdict(run, tau))
+        return out
+
+    def _extrapolated_verdict(self, run, tau):
+        """Richardson extrapolation of the rate over the rungs of the stored ladder (recomputed)."""
+        ladder = run.tables.get("ladder")
+        value, used = math.nan, "no ladder table"
+        if ladder is not None:
+            rungs = ladder[ladder["eps"] > 0].sort_values("eps")
+            rungs = rungs.iloc[: len(RATE_ERROR_ORDERS) + 1]
+            used = "rungs cahn " + ", ".join(f"{e:g}" for e in rungs["eps"])
+            try:
+                value = extrapolate_decay_time(rungs["eps"], rungs["tau"])
+            except ValueError as exc:
+                used += f" ({exc})"
+        powers = ", ".join(f"{p:g}" for p in RATE_ERROR_ORDERS)
+        err = abs(value / tau - 1.0)
+        return self.within(
+            EXTRAPOLATED_CHECK,
+            value,
+            tau,
+            EXTRAPOLATED_TOL,
+            f"Richardson extrapolation of 1/tau with eps^({powers}) terms over {used}; "
+            f"relative error {err:.3%}",
+        )
 
     def report_section(self, run, out_dir):
         import matplotlib.pyplot as plt
@@ -208,13 +346,29 @@ class Retraction(Scene):
         path = out_dir / "figures" / f"{self.name}.png"
         fig.savefig(path)
         plt.close(fig)
-        return "\n".join(
-            [
-                "## D(t)\n",
-                f"![D(t)](figures/{path.name})\n",
-                markdown_table(pd.DataFrame(obs.iloc[::4])) + "\n",
+        parts = [
+            "## D(t)\n",
+            f"![D(t)](figures/{path.name})\n",
+            markdown_table(pd.DataFrame(obs.iloc[::4])) + "\n",
+        ]
+        ladder = run.tables.get("ladder")
+        if ladder is not None and len(ladder) > 1:
+            from lcverify.report.figures import speed_accuracy_figure
+
+            front = speed_accuracy_figure(
+                ladder,
+                out_dir / "figures" / f"{self.name}-cost.png",
+                f"{self.name}: error of tau against wall seconds",
+            )
+            parts += [
+                "## Speed against error over the cahn ladder\n",
+                "Relative error of the fitted decay time against theory, for each rung (judged: the "
+                "finest) and for the Richardson extrapolation of the rate 1/tau to cahn -> 0 "
+                "(`extrapolate_decay_time`), at the summed wall seconds of the rungs it uses.\n",
+                f"![cost](figures/{front.name})\n",
+                markdown_table(ladder) + "\n",
             ]
-        )
+        return "\n".join(parts)
 
 
 class RetractionPlanar(Retraction):
@@ -227,17 +381,23 @@ class RetractionPlanar(Retraction):
         **Retraction.settings,
         "domain_half": Setting(10.0, "half edge of the box, in R", low=2.0, high=20.0),
     }
+    #: the report runs the ladder cahn 0.08, 0.04, 0.02 (judged: 0.02) and its extrapolation
+    report_settings = {"cahn": 0.02, "rungs": 3}
 
 
 class RetractionAxi(Retraction):
     name = "newtonian-retraction-axi"
     summary = "deformed Newtonian drop, axisymmetric: decay of D against Rallison's tau"
     geometry = "axisymmetric"
-    # Walls at L slow the decay: at cahn 0.04 the error is +3.3 % with L = 4 and +1.0 % with L = 8.
+    # Walls at L slow the decay: at cahn 0.04 the error was +3.3 % with L = 4 and +1.0 % with L = 8
+    # (uniform fine square); with the band mesh +0.68 % (L = 8) and +0.44 % (L = 12).
     settings = {
         **Retraction.settings,
         "domain_half": Setting(8.0, "half edge of the box, in R", low=2.0, high=20.0),
     }
+    #: the report runs the ladder cahn 0.08, 0.04, 0.02 and its extrapolation, at D0 = 0.025: the
+    #: O(D0) nonlinear term (+0.8 % at D0 = 0.05) does not extrapolate away with cahn
+    report_settings = {"cahn": 0.02, "rungs": 3, "D0": 0.025}
 
 
 SCENES = [RetractionPlanar(), RetractionAxi()]
@@ -245,7 +405,7 @@ SCENES = [RetractionPlanar(), RetractionAxi()]
 
 class _Baseline:
     """The paper's N/N baseline (Fig. 9): appendix a0, b0 and Re; coarser eps than the paper's 0.02 R
-    (0.08 R, mobility scaled as eps^2), so that it runs in about two minutes here."""
+    (0.08 R, mobility scaled as eps^2), so that it runs in about 40 s here."""
 
     report_settings = {}
 

@@ -7,13 +7,16 @@ Delta p = sigma/R (planar) or 2 sigma/R (axisymmetric) (lcverify.theory.laplace_
 any velocity is a discretisation artefact (spurious current), measured by max |v| in units of
 sigma/eta.
 
-Ladder: eps in {0.1, 0.05} at 2 cells per eps, and 1 vs 2 cells per eps at eps = 0.1.
-Checks: Delta p at the finest eps within 3 % of Laplace (the diffuse interface adds a
-correction that falls like eps^2: 2.6 %/0.7 % planar, 6 %/1.6 % axisymmetric at eps = 0.1/0.05
-when this was written), the pressure-jump error falling at least like eps (observed order >= 1),
-spurious currents below 1e-3 sigma/eta on the finest mesh and smaller on the finer mesh.
-Pressure means over r < 0.5 and r > 1.5, after t = 1 eta R/sigma.
-Cost: about 2 minutes per geometry.
+Ladder: eps in {0.1, 0.05, 0.025} at 2 cells per eps (level 1 adds 0.0125), and 1 vs 2
+cells per eps at eps = 0.1. Checks: Delta p at the finest eps within 3 % of Laplace (the
+diffuse interface adds a correction that falls like eps^2: 2.6/0.70/0.21 % planar,
+6.0/1.6/0.46 % axisymmetric at eps = 0.1/0.05/0.025, pairwise orders 1.9, 1.7 planar and 1.9,
+1.8 axisymmetric, when this was written), the pressure-jump error falling at least like eps
+over the three eps (observed order >= 1, every pair), spurious currents below 1e-3 sigma/eta
+on the finest mesh and smaller on the finer mesh. Pressure means over r < 0.5 and r > 1.5,
+after t = 1 eta R/sigma.
+Cost: about 40 s (axisymmetric), 55 s (planar) on the 2-core machine (band mesh,
+reference_solver.skfem.drop.band_mesh: fine only near the interface).
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ from lcverify.scenes.retraction import RETRACTION_SOLVER, _checkpoint, mobility
 
 LAPLACE_TOL = 0.03
 SPURIOUS_MAX = 1e-3
-RUNGS = ((0.1, 1.0), (0.1, 2.0), (0.05, 2.0))  # (eps, cells per eps)
+RUNGS = ((0.1, 1.0), (0.1, 2.0), (0.05, 2.0), (0.025, 2.0))  # (eps, cells per eps)
 
 
 class StaticDrop(Scene):
@@ -55,7 +58,7 @@ class StaticDrop(Scene):
 
         self.check_level(level)
         solve = load(settings["solver"])
-        rungs = RUNGS + (((0.025, 2.0),) if level >= 1 else ())
+        rungs = RUNGS + (((0.0125, 2.0),) if level >= 1 else ())
         cost, rows = Cost(), []
         with Timer(cost):
             for eps, cpe in rungs:

@@ -1,13 +1,19 @@
 """Drop scenes on scikit-fem: graded quarter-domain meshes, initial drops, drop observables.
 
-Mesh: a tensor-product triangulation of [0, L]^2, uniform with spacing h_f on [0, x_f] (the
-region the interface sweeps) and growing geometrically by ``growth`` up to L.
+Mesh (:class:`DropOptions`): by default :func:`band_mesh`, spacing h_f = eps/cells_per_eps only
+in the annulus the interface sweeps (from the initial ellipse to the circle, widened by
+4 eps each side), halving towards it from h <= 0.2 R inside the drop and in the near far field,
+which grows geometrically by ``growth`` up to the wall at L; or :func:`quarter_mesh`, a
+tensor-product triangulation of [0, L]^2 uniform with spacing h_f on the whole square [0, x_f]^2
+(about four times the DOFs for the same h_f). Cost and accuracy of both:
+docs/retraction_theory.md, "Cost and accuracy of the computed rate".
 """
 
 from __future__ import annotations
 
 import math
 import os
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -38,6 +44,31 @@ def graded_coordinates(h_fine: float, x_fine: float, length: float, growth: floa
 def quarter_mesh(h_fine: float, x_fine: float, length: float, growth: float = 1.2) -> skfem.MeshTri:
     xs = graded_coordinates(h_fine, x_fine, length, growth)
     return skfem.MeshTri.init_tensor(xs, xs)
+
+
+def band_mesh(
+    h_fine: float,
+    r_in: float,
+    r_out: float,
+    length: float,
+    h_coarse: float = 0.2,
+    growth: float = 1.4,
+) -> skfem.MeshTri:
+    """Fine (spacing ``h_fine``) only in the band r_in <= |x| <= r_out the interface sweeps.
+
+    A graded tensor mesh (:func:`quarter_mesh`) with spacing h_0 = h_fine 2^k <= ``h_coarse``
+    on [0, r_out + h_0] is refined k times (red-green-blue, longest edge first, conforming) in
+    the elements that meet the band, so the cells halve towards it: h_fine in the band, h_0
+    inside the drop and at the start of the far field, which grows by ``growth`` up to the wall.
+    """
+    k = max(0, int(math.floor(math.log2(h_coarse / h_fine) + 1e-9)))
+    h0 = h_fine * 2**k
+    mesh = quarter_mesh(h0, r_out + h0, length, growth)
+    for _ in range(k):
+        r = np.hypot(*mesh.p)[mesh.t]
+        marked = np.nonzero((r.max(axis=0) >= r_in) & (r.min(axis=0) <= r_out))[0]
+        mesh = mesh.refined(marked)
+    return mesh
 
 
 def ellipse_phi(a: float, b: float, eps: float):
@@ -98,14 +129,55 @@ def retraction_coefficients(p: RetractionProblem):
     )
 
 
+@dataclass(frozen=True)
+class DropOptions:
+    """How the reference solver discretises a drop problem (not part of the problem itself).
+
+    mesh: "band" (:func:`band_mesh`: h = eps/cells_per_eps in the band
+    a0 - band_width eps <= |x| <= b0 + band_width eps) or "tensor" (:func:`quarter_mesh`: that
+    spacing on the whole square [0, 1.3 + 6 eps]^2); h_coarse, growth: the band mesh's spacing
+    inside the drop and the far-field growth factor. dt0, dt_max: the first and the largest
+    time step, in eta R / sigma. newton_rtol: Newton's step tolerance (relative to max |x|); jacobian_fast:
+    Newton iterations after which the kept Jacobian is refreshed. intorder: quadrature degree.
+    """
+
+    mesh: str = "band"
+    band_width: float = 4.0
+    h_coarse: float = 0.2
+    growth: float = 1.4
+    dt0: float = 0.02
+    dt_max: float = 0.25
+    newton_rtol: float = 1e-6
+    jacobian_fast: int = 8
+    intorder: int = 5
+
+    def __post_init__(self):
+        if self.mesh not in ("band", "tensor"):
+            raise ValueError(f"mesh = {self.mesh!r}: must be 'band' or 'tensor'")
+
+
+def drop_mesh(p: RetractionProblem, a: float, b: float, options: DropOptions) -> skfem.MeshTri:
+    """The quarter-domain mesh of ``options.mesh`` for a drop with semi-axes a (x0), b (x1)."""
+    h_fine = p.cahn / p.cells_per_eps
+    if options.mesh == "tensor":
+        return quarter_mesh(h_fine, 1.0 + 0.3 + 6 * p.cahn, p.domain_half)
+    w = options.band_width * p.cahn
+    return band_mesh(h_fine, min(a, b) - w, max(a, b) + w, p.domain_half, options.h_coarse, options.growth)
+
+
 def solve_retraction(
-    p: RetractionProblem, progress=None, checkpoint=None, checkpoint_every=10
+    p: RetractionProblem,
+    progress=None,
+    checkpoint=None,
+    checkpoint_every=10,
+    options: DropOptions | None = None,
 ) -> tuple[pd.DataFrame, dict]:
     """D(t) of a deformed drop; D0 = 0 gives the static drop (with pressure jump and currents).
 
-    ``checkpoint``: a file name; the problem's fingerprint is added to it, so a checkpoint is
-    only resumed by a run of the same problem.
+    ``checkpoint``: a file name; the fingerprint of the problem and the options is added to it,
+    so a checkpoint is only resumed by a run of the same problem with the same discretisation.
     """
+    options = options or DropOptions()
     if not 0 <= p.D0 < 0.5:
         raise ValueError(f"D0 = {p.D0!r} must be in [0, 0.5)")
     ratio = (1 + p.D0) / (1 - p.D0)  # b/a
@@ -118,10 +190,10 @@ def solve_retraction(
         import hashlib
 
         stem, ext = os.path.splitext(checkpoint)
-        checkpoint = f"{stem}-{hashlib.sha1(repr(p).encode()).hexdigest()[:12]}{ext or '.npz'}"
-    h_fine = p.cahn / p.cells_per_eps
-    mesh = quarter_mesh(h_fine, 1.0 + 0.3 + 6 * p.cahn, p.domain_half)
-    S = Spaces(mesh, ("v", "p", "phi", "mu"), intorder=5)
+        digest = hashlib.sha1((repr(p) + repr(options)).encode()).hexdigest()[:12]
+        checkpoint = f"{stem}-{digest}{ext or '.npz'}"
+    mesh = drop_mesh(p, a, b, options)
+    S = Spaces(mesh, ("v", "p", "phi", "mu"), intorder=options.intorder)
     c = retraction_coefficients(p)
     terms = Terms.only(
         "advect_phi", "korteweg", "viscosity_contrast", *(("inertia",) if p.reynolds > 0 else ())
@@ -163,18 +235,20 @@ def solve_retraction(
         fixed,
         0.0,
         p.t_end,
-        dt0=0.02,
+        dt0=options.dt0,
         error_slice=phi_slice,
         outputs=None if not p.outputs else p.outputs,
         on_output=record,
         rtol=p.rtol,
         atol=p.rtol,
-        dt_max=0.25,
+        dt_max=options.dt_max,
         progress=progress,
         history_fields=("v", "phi") if p.reynolds > 0 else ("phi",),
         checkpoint=checkpoint,
         checkpoint_every=checkpoint_every,
         payload=lambda saved=None: _rows(rows, saved),
+        newton_rtol=options.newton_rtol,
+        jacobian_fast=options.jacobian_fast,
     )
     table = pd.DataFrame(rows)
     cost = {

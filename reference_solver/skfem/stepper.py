@@ -4,9 +4,10 @@ Order: BDF1 on the first step (no history), BDF2 after. Step size: the local err
 :mod:`bdf` (predictor-corrector difference on the error-controlled fields), scaled by
 atol + rtol |u|, in RMS; accepted when <= 1, and the next step is
 dt * clip(0.9 est^(-1/(k+1)), 0.2, 2). A failed Newton solve or est > 1 rejects the step and
-retries with dt/4 or the estimate's proposal. Newton reuses the factorised Jacobian across
-iterations and across steps while the step size is unchanged and convergence stays fast
-("modified Newton"), refreshing it otherwise.
+retries with dt/4 or the estimate's proposal. Each step is solved by
+:func:`reference_solver.skfem.newton.newton` with Jacobian reuse: the factorised Jacobian serves
+later iterations and later steps while the BDF order, step and step ratio are unchanged and
+convergence stays fast ("modified Newton"), and is refreshed otherwise.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from reference_solver.skfem import bdf, linalg
-from reference_solver.skfem.newton import NewtonDivergence
+from reference_solver.skfem import bdf
+from reference_solver.skfem.newton import JacobianReuse, NewtonDivergence, newton
 
 
 class StepFailure(RuntimeError):
@@ -37,39 +38,10 @@ class StepStats:
     resumed: bool = False
 
 
-class _Factorization:
-    def __init__(self):
-        self.solve, self.key = None, None
-
-
-def _newton(system, x0, fixed, key, cache, stats, rtol=1e-9, max_iter=12, fast=4):
-    """Newton with a Jacobian kept while it converges within ``fast`` iterations."""
-    x = x0.copy()
-    free = np.setdiff1d(np.arange(x.size), fixed)
-    R = system.residual(x)
-    norm0 = np.linalg.norm(R[free], np.inf)
-    for it in range(1, max_iter + 1):
-        if cache.solve is None or cache.key != key:
-            J = system.jacobian(x).tocsr()
-            cache.solve, cache.key = linalg.factorize(J[free][:, free]), key
-            stats.factorizations += 1
-        dx = np.zeros_like(x)
-        dx[free] = cache.solve(-R[free])
-        x = x + dx
-        R = system.residual(x)
-        stats.newton_iterations += 1
-        if not np.all(np.isfinite(R)):
-            raise NewtonDivergence("residual not finite")
-        if np.linalg.norm(dx, np.inf) <= rtol * (1 + np.linalg.norm(x, np.inf)):
-            if it > fast:
-                cache.solve = None  # slow convergence: refresh the Jacobian next time
-            return x
-        if it == fast:
-            cache.solve = None
-    raise NewtonDivergence(
-        f"no convergence in {max_iter} iterations (residual {norm0:.3e} -> "
-        f"{np.linalg.norm(R[free], np.inf):.3e})"
-    )
+def _count(stats: StepStats, report) -> None:
+    if report is not None:
+        stats.newton_iterations += report.iterations
+        stats.factorizations += report.factorizations
 
 
 def save_checkpoint(path, t, dt, times, past, stats, payload) -> None:
@@ -119,6 +91,9 @@ def integrate(
     checkpoint=None,
     checkpoint_every=10,
     payload=None,
+    newton_rtol=1e-9,
+    newton_max_iter=12,
+    jacobian_fast=4,
 ) -> StepStats:
     """Integrate from (t0, x0) to t_end; call on_output(t, x) at each time in ``outputs``
     (the steps are shortened to hit them), or after every accepted step when outputs is None.
@@ -127,13 +102,16 @@ def integrate(
     ``checkpoint``: a file written every ``checkpoint_every`` accepted steps (atomically), with
     ``payload()`` (JSON-able: the caller's recorded rows); when it exists at the start, the run
     resumes from it and ``payload`` receives the saved rows through ``payload(saved)``.
+    ``newton_rtol``, ``newton_max_iter``: Newton's step tolerance and iteration limit;
+    ``jacobian_fast``: Newton iterations one factorised Jacobian may serve within a step before
+    it is refreshed.
     """
     stats = StepStats()
     start = time.perf_counter()
     S = system.S
     times, past = [t0], [x0.copy()]
     t, dt = t0, dt0
-    cache = _Factorization()
+    cache = JacobianReuse(fast=jacobian_fast)
     every_step = outputs is None
     pending = [] if every_step else sorted(o for o in outputs if o >= t0)
     wall_before = 0.0  # wall seconds spent before a checkpoint this run resumes from
@@ -164,8 +142,20 @@ def integrate(
         )
         guess = bdf.predictor(min(order, len(past) - 1), times, past, t + dt) if len(past) > 1 else past[0]
         try:
-            x = _newton(system, guess, fixed, (order, round(dt, 14), round(omega, 10)), cache, stats)
+            x, report = newton(
+                system.residual,
+                system.jacobian,
+                guess,
+                fixed,
+                rtol=newton_rtol,
+                atol=0.0,
+                max_iter=newton_max_iter,
+                reuse=cache,
+                key=(order, round(dt, 14), round(omega, 10)),
+            )
+            _count(stats, report)
         except NewtonDivergence as exc:
+            _count(stats, exc.report)
             stats.rejected += 1
             dt /= 4.0
             if dt < dt_min:
@@ -207,6 +197,6 @@ def integrate(
         if checkpoint is not None and stats.accepted % checkpoint_every == 0:
             stats.wall_seconds = wall_before + time.perf_counter() - start
             save_checkpoint(checkpoint, t, dt, times, past, stats, payload())
-            cache.solve = None  # a resumed run starts with a fresh Jacobian: so does this one
+            cache.invalidate()  # a resumed run starts with a fresh Jacobian: so does this one
     stats.wall_seconds = wall_before + time.perf_counter() - start
     return stats

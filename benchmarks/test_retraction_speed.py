@@ -1,0 +1,45 @@
+"""Wall seconds against accuracy of the axisymmetric drop retraction (pytest-benchmark).
+
+Targets (reported in ``extra_info``, timings never asserted):
+
+* one run at the scene's defaults (cahn 0.04, L = 8): tau within 3 % of Rallison's in at most
+  60 s wall;
+* the three-rung ladder cahn 0.08, 0.04, 0.02 with D0 = 0.025 (the report's settings): the
+  Richardson extrapolation of the rate within 1 % in at most 10 minutes.
+
+The accuracy is asserted through the scene's own checks (the tolerances the scene judges with).
+Run: ``pytest benchmarks/test_retraction_speed.py --benchmark-only -o addopts=""`` (about 6
+minutes); ``python benchmarks/retraction_speed.py`` prints the same rows with the wall-time
+breakdown.
+"""
+
+import pytest
+from retraction_speed import measure  # benchmarks/ is on sys.path (pytest prepends it)
+
+CASES = {
+    "single-rung": ({}, 60.0, "decay time of D against small-deformation theory"),
+    "richardson-3-rungs": (
+        {"cahn": "0.02", "rungs": "3", "D0": "0.025"},
+        600.0,
+        "decay time extrapolated to cahn -> 0 against theory",
+    ),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_axisymmetric_retraction_speed_against_accuracy(benchmark, case):
+    overrides, wall_target, judged = CASES[case]
+    result = benchmark.pedantic(measure, args=("axi", overrides), kwargs={"profile": False}, rounds=1)
+    verdict = next(v for v in result["verdicts"] if v["check"] == judged)
+    benchmark.extra_info.update(
+        rows=result["rows"],
+        wall_seconds=result["wall_seconds"],
+        wall_target_seconds=wall_target,
+        within_wall_target=result["wall_seconds"] <= wall_target,
+        load_average=result["load_average_1min_at_start"],
+        judged=judged,
+        relative_error=verdict["value"] / verdict["reference"] - 1.0,
+        tolerance=verdict["tolerance"],
+    )
+    assert all(v["passed"] for v in result["verdicts"]), result["verdicts"]
