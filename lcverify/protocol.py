@@ -273,8 +273,8 @@ class NematicDropProblem:
     The implementation returns (table, cost): the table has one row per output time with
     columns t, a, b (phi = 0 on the x0 and x1 axes), D = (b - a)/(b + a), volume, F_m, F_LdG, F_e,
     F_a, F (eq. 29, whole domain), cores (defect cores in the quarter), core_x0, core_x1, d_s
-    (the core nearest the interface and its distance to phi = 0); cost has dofs, steps,
-    wall_seconds, linear_solver.
+    (the core nearest the interface and its distance to phi = 0; nan without a core), core2_x0,
+    core2_x1, d_s2 (the next one); cost has dofs, steps, wall_seconds, linear_solver.
     """
 
     geometry: str

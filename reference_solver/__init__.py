@@ -42,6 +42,12 @@ class ReferenceImplementation:
 
         return solve(problem, progress=progress)
 
+    @staticmethod
+    def solve_nematic_drop(problem, progress=None, checkpoint=None):
+        from reference_solver.skfem.nematic_drop import solve
+
+        return solve(problem, progress=progress, checkpoint=checkpoint)
+
 
 def make_solver() -> ReferenceImplementation:
     return ReferenceImplementation()

@@ -6,11 +6,13 @@ from lcverify.scenes.anchoring_mappings import AnchoringMappings
 from lcverify.scenes.base import Scene, SettingError, Verdict
 from lcverify.scenes.defect_annihilation import SCENES as DEFECT_SCENES
 from lcverify.scenes.energy_decay import SCENES as ENERGY_SCENES
+from lcverify.scenes.hard_cases import SCENES as HARD_SCENES
 from lcverify.scenes.mms_chns import SCENES as MMS_CHNS_SCENES
 from lcverify.scenes.mms_nematic import SCENES as MMS_NEMATIC_SCENES
 from lcverify.scenes.mms_scalar import SCENES as MMS_SCALAR_SCENES
 from lcverify.scenes.retraction import SCENES as RETRACTION_SCENES
 from lcverify.scenes.saturn_ring import SCENES as SATURN_SCENES
+from lcverify.scenes.seed_cases import SCENES as SEED_CASE_SCENES
 from lcverify.scenes.static_drop import SCENES as STATIC_DROP_SCENES
 
 _SCENES: dict[str, Scene] = {}
@@ -42,7 +44,9 @@ for _scene in (
     + STATIC_DROP_SCENES
     + SATURN_SCENES
     + DEFECT_SCENES
+    + SEED_CASE_SCENES
     + ENERGY_SCENES
+    + HARD_SCENES
 ):
     register(_scene)
 

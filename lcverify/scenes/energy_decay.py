@@ -175,9 +175,12 @@ class EnergyBudgetFull(EnergyDecay):
                             "wall_seconds": float(info["wall_seconds"]),
                         }
                     )
-        return Run(
-            self.name, level, settings, pd.DataFrame(rows), cost, tables={"budget": pd.DataFrame(rows)}
+        table = pd.DataFrame(rows)
+        fine = table[table.dt == table.dt.min()]
+        obs = pd.DataFrame(
+            [{"t": 0.1, **{f"residual_gamma_{g:g}": r for g, r in zip(fine.gamma, fine.late_residual)}}]
         )
+        return Run(self.name, level, settings, obs, cost, tables={"budget": table})
 
     def checks(self, run):
         lad = run.tables["budget"]

@@ -158,7 +158,9 @@ def solve(p: EnergyProblem, progress=None):
     x = initial_state(system)
     if "mu" in S.names or "h0" in S.names:  # the auxiliary fields consistent with the data
         x = _auxiliary(system, x, fixed)
-    rows = [{"t": 0.0, **energies(system, x), **{"D": np.nan}}]
+    # t = 0: the energies, the dissipation rates the state defines (those that need a step,
+    # |d_t Q|^2 without H, are 0 there) and no residual yet
+    rows = [{"t": 0.0, **energies(system, x), **dissipation(system, x, x, p.dt), "residual": 0.0}]
     steps = int(round(p.t_end / p.dt))
     iterations = 0
     for k in range(steps):

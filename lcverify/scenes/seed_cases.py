@@ -1,0 +1,496 @@
+r"""seed-case-1 ... seed-case-8: the eight drop-retraction cases of Qiu, Feng & Loudet (2021), Fig. 3.
+
+A drop with one phase nematic retracts from the appendix ellipse (planar: a0 = 0.8 R,
+b0 = 1.25 R; axisymmetric spheroid: a0 = 0.8944 R, b0 = 1.25 R, both of area/volume of the unit
+drop), elongated along the vertical axis x1 (y, or z), in the quarter [0, 5 R]^2 with symmetry
+lines and free-slip walls (:class:`lcverify.protocol.NematicDropProblem`,
+:mod:`reference_solver.skfem.nematic_drop`). The model: eqs. (9)-(21), thresholding phi_c = 0.9,
+d = 0.05 (Sec. II D), the appendix parameters (presets ``qiu2021-planar``,
+``qiu2021-axisymmetric``). Time in eta_i R / sigma, lengths in R, energies in L1 R.
+
+=====  ==============  ==========  ===========  =================  ======================
+case   geometry        drop        anchoring    initial alignment  paper: steady shape
+=====  ==============  ==========  ===========  =================  ======================
+1      planar          nematic     planar       vertical (y)       elongated along y
+2      planar          isotropic   planar       vertical (y)       elongated along y
+3      planar          nematic     homeotropic  horizontal (x)     elongated along y
+4      planar          isotropic   homeotropic  vertical (y)       elongated along x
+5      axisymmetric    nematic     planar       vertical (z)       elongated along z
+6      axisymmetric    isotropic   planar       vertical (z)       elongated along z
+7      axisymmetric    nematic     homeotropic  vertical (z)       nearly spherical
+8      axisymmetric    isotropic   homeotropic  vertical (z)       oblate (along r)
+=====  ==============  ==========  ===========  =================  ======================
+
+Sources of the expected shapes (the extracted text of the paper, not its drawings): Case 1,
+"attains an elongated shape in the y-direction" (Sec. III A, Fig. 2); Case 3, "leads to a final
+drop elongation in the y-direction"; Cases 4 and 8, "retracts in the y- or z-direction and then
+expands in the x- or r-direction" (Sec. III C) and Case 8 "flatten the drop, resulting in an
+oblate shape" (Sec. III A); Case 7, "a nearly spherical drop" and "negligible drop deformation
+regardless of l_ec*" (Sec. III A, B). Cases 2, 5, 6 are drawn in Fig. 3 only; their direction is
+read from the text: Case 2's defects lie outside the drop "in the drop elongation direction"
+(Fig. 7) at the poles, where tangential anchoring meets the vertical far field; Cases 5 and 6
+are the axisymmetric counterparts of 1 and 2 ("not surprising considering their 2D planar
+counterparts") with boojums at the poles. The far field of a nematic host is vertical, q_e
+(e_1 e_1 - I/3), and the initial alignment is vertical except in Case 3 (Sec. III).
+
+Checks (each names its source):
+
+* **Fig. 3, direction**: at t_end the drop is elongated along the expected axis, b - a > 0
+  (or a - b > 0 for Cases 4, 8), and by more than ``REMNANT_FACTOR`` = 3 times what is left of
+  the initial deformation in the N/N run at the same time (so the elongation is the nematic's,
+  not a remnant of the initial ellipse). Case 7: |b - a| at t_end below ``SPHERICAL_TOL`` =
+  0.01 R. That bound is a choice, not derived: the paper calls the deformation "negligible"
+  without a number; 0.01 R is below the steady |b - a| this scene measures at level 0 in the
+  other axisymmetric cases (Case 8: 0.016 R, Case 5: 0.036 R at t = 40; fixed before Case 7 was
+  run), so "nearly spherical" means less deformed than any of them.
+* **Fig. 3, steady**: the elongation has stopped relaxing: the rate |d ln|b - a| / dt| over the
+  last fifth of the run is below ``STEADY_FRACTION`` = 0.2 of the N/N decay rate 1/tau_NN
+  (fitted to ln D of the N/N run on D in [D0/20, D0/2]). Not judged in Case 7 (nothing to relax
+  to).
+* **Fig. 9, speed**: D(t) against the N/N baseline (both fluids Newtonian, the viscosity and
+  density of the isotropic one; the same mesh, eps, mobility and time-step tolerance, its step
+  limited to ``NN_DT_MAX``, so that their difference is the nematic's), compared at
+  t_c = min(10, t_end), the end of Fig. 9's window:
+  slower (Cases 1, 2, 3, 5, 6): D(t_c) > (1 + ``SPEED_TOL``) D_NN(t_c); faster (Cases 4, 8):
+  D(t_c) < (1 - ``SPEED_TOL``) D_NN(t_c). SPEED_TOL = 0.1 is over twice the time-stepping error
+  of the ratio at t = 10, measured: cutting rtol fourfold changes the nematic D(10) by 1.7 %
+  (Case 1); cutting the N/N run's largest step ``NN_DT_MAX`` = 0.25 to 0.1 changes D_NN(10) by
+  2.2 % (planar) and 1.6 % (axisymmetric). The N/N run needs that step limit: D_NN(10) ~ 1e-3
+  is small against the absolute tolerance, and with the nematic run's ``DT_MAX`` = 2 it was
+  35 % low (0.00094 against 0.00146, also what drop.solve_retraction gives). Case 7
+  ("slightly slower", and "can be faster or slower ... depending on initial conditions and
+  parameter values") is reported, not judged.
+* **Fig. 3, defects**: at least one defect core (q <= 0.5 in the nematic phase, phi < -0.5) at
+  t_end; every case of Fig. 3 has defects.
+* **Run sanity**: the drop volume (int of its phase fraction over the domain) changes by less
+  than ``VOLUME_TOL`` = 1 % (as the project's other drop scenes). With natural walls the weak
+  form conserves int phi, so this checks the discrete conservation; with ``wall_phase=fixed``
+  (the paper's walls) the wall is a Cahn-Hilliard sink and, at the scaled mobility, the check
+  fails by t = 40 (Case 4: 8 %).
+
+Levels. The appendix eps = 0.02 R needs ~10^6 unknowns on this quarter domain, beyond a
+2-core machine in minutes. Level 0 (the default) uses eps = ``cahn`` = 0.1 R (Cahn 0.1), 2 cells
+per eps (h = 0.05 R, coarser than the coherence length l_c = 0.032 R: the defect cores are
+under-resolved), the mobility scaled as gamma = gamma_0 (eps / eps_0)^2 from the preset's own
+gamma_0 at eps_0 = 0.02 R (docs/retraction_theory.md; 25 gamma_0 at level 0) and t_end = 40,
+when the retraction is over but the defects are still moving (the paper reaches its steady
+state near t = 200). Level 1: eps = 0.04 R. Level 2: the paper's eps = 0.02 R and gamma_0 (the
+appendix values). ``t_end`` applies at every level.
+Cost at level 0 on 2 shared cores: 4-9 min (nematic run 64 010 unknowns; the N/N run ~1 min).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from lcverify import model as m
+from lcverify.protocol import NematicDropProblem, RetractionProblem, load
+from lcverify.runs import Cost, Run, Timer
+from lcverify.scenes.base import Scene, Setting
+from lcverify.scenes.retraction import RETRACTION_SOLVER, _checkpoint
+
+EPS0 = 0.02  # the appendix eps / R: the base point of the mobility scaling
+LEVEL_CAHN = {1: 0.04, 2: 0.02}
+REMNANT_FACTOR = 3.0
+SPHERICAL_TOL = 0.01
+STEADY_FRACTION = 0.2
+SPEED_TOL = 0.1
+VOLUME_TOL = 0.01
+FIG9_TIME = 10.0
+#: the largest time step of the nematic run and of the N/N run (as drop.DropOptions), in eta_i R / sigma
+DT_MAX, NN_DT_MAX = 2.0, 0.25
+CORE_COLUMNS = ("cores", "core_x0", "core_x1", "core_q", "d_s", "core2_x0", "core2_x1", "d_s2")
+
+PLANAR, AXI, NEM, ISO, P, H = "planar", "axisymmetric", "nematic", "isotropic", m.PLANAR, m.HOMEOTROPIC
+#: (geometry, drop, anchoring, initial alignment, steady shape, speed against N/N, defects)
+CASES = {
+    1: (PLANAR, NEM, P, "vertical", "x1", "slower", "two +1/2 point defects inside, at the poles"),
+    2: (PLANAR, ISO, P, "vertical", "x1", "slower", "two -1/2 point defects outside, at the poles"),
+    3: (PLANAR, NEM, H, "horizontal", "x1", "slower", "two +1/2 point defects inside"),
+    4: (PLANAR, ISO, H, "vertical", "x0", "faster", "two -1/2 point defects outside, at the equator"),
+    5: (AXI, NEM, P, "vertical", "x1", "slower", "two boojums at the poles"),
+    6: (AXI, ISO, P, "vertical", "x1", "slower", "two boojums at the poles"),
+    7: (AXI, NEM, H, "vertical", "sphere", None, "a small ring at the centre"),
+    8: (AXI, ISO, H, "vertical", "x0", "faster", "a Saturn ring outside"),
+}
+
+AXIS_NAMES = {"planar": ("x", "y"), "axisymmetric": ("r", "z")}
+
+
+def preset_name(geometry: str) -> str:
+    return "qiu2021-planar" if geometry == "planar" else "qiu2021-axisymmetric"
+
+
+def mobility_si(geometry: str, cahn: float) -> float:
+    """gamma(eps) = gamma_0 (eps / eps_0)^2, gamma_0 the preset's (docs/retraction_theory.md)."""
+    return m.PRESETS[preset_name(geometry)]["gamma"] * (cahn / EPS0) ** 2
+
+
+def fit_rate(t, y, lo, hi) -> float:
+    """-slope of the least-squares line through ln y for y in [lo, hi] (nan with < 3 points)."""
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    sel = (y >= lo) & (y <= hi)
+    if sel.sum() < 3:
+        return math.nan
+    return -float(np.polyfit(t[sel], np.log(y[sel]), 1)[0])
+
+
+def late_rate(t, e, fraction=0.2) -> float:
+    """|d ln|e| / dt| over the last ``fraction`` of the run (least squares; nan if e changes sign)."""
+    t, e = np.asarray(t, dtype=float), np.asarray(e, dtype=float)
+    sel = t >= t[-1] - fraction * (t[-1] - t[0])
+    if sel.sum() < 2 or np.any(np.sign(e[sel]) != np.sign(e[-1])) or e[-1] == 0:
+        return math.nan
+    if sel.sum() == 2:
+        i = np.nonzero(sel)[0]
+        return abs(math.log(abs(e[i[1]] / e[i[0]])) / (t[i[1]] - t[i[0]]))
+    return abs(float(np.polyfit(t[sel], np.log(np.abs(e[sel])), 1)[0]))
+
+
+class SeedCase(Scene):
+    """One case of Fig. 3; subclasses set ``case``."""
+
+    case = 0
+    max_level = 2
+    problem_kind = "nematic_drop"
+
+    settings = {
+        "solver": Setting(
+            "reference_solver.skfem.nematic_drop:solve",
+            "implementation: package.module:callable taking a NematicDropProblem",
+        ),
+        "baseline": Setting(
+            "same-solver",
+            "the N/N run of Fig. 9: 'same-solver' (the NematicDropProblem with newtonian=True: the same "
+            "mesh and stepping) or 'retraction-solver' (a RetractionProblem for retraction_solver)",
+            choices=("same-solver", "retraction-solver"),
+        ),
+        "retraction_solver": RETRACTION_SOLVER,
+        "cahn": Setting(
+            0.1, "eps / R at level 0 (level 1: 0.04, level 2: the paper's 0.02)", low=0.01, high=0.2
+        ),
+        "cells_per_eps": Setting(2.0, "fine-mesh cells per eps", low=1.0, high=8.0),
+        "t_end": Setting(
+            40.0, "end time, in eta_i R / sigma (Fig. 9's window is t <= 10)", low=1.0, high=500.0
+        ),
+        "l_ec": Setting(
+            0.01, "elastocapillary length L1 / (sigma R) (sets sigma; Fig. 5, 7)", low=1e-3, high=0.2
+        ),
+        "l_e": Setting(
+            0.01, "anchoring extrapolation length L1 / (W_s R) (sets W_s; Fig. 8)", low=1e-3, high=10.0
+        ),
+        "domain_half": Setting(5.0, "half edge of the box, in R (appendix: 5)", low=2.5, high=10.0),
+        "fine_extent": Setting(1.5, "the uniformly fine square [0, fine_extent]^2, in R", low=1.35, high=3.0),
+        "rtol": Setting(
+            1e-3, "time-step tolerance (relative and absolute) on phi and Q", low=1e-5, high=1e-2
+        ),
+        "wall_phase": Setting(
+            "natural",
+            "phi on the outer walls: 'natural' (int phi conserved) or 'fixed' to the host's value (the "
+            "paper; a Cahn-Hilliard sink at the scaled mobility)",
+            choices=("natural", "fixed"),
+        ),
+    }
+
+    def __init__(self):
+        geo, drop, anch, director, shape, speed, defects = CASES[self.case]
+        self.geometry, self.drop, self.anchoring, self.director = geo, drop, anch, director
+        self.shape, self.speed, self.defects = shape, speed, defects
+
+    # --- names -----------------------------------------------------------------------------------
+    def _shape_check(self):
+        ax = AXIS_NAMES[self.geometry]
+        if self.shape == "sphere":
+            return f"Fig. 3: steady drop nearly spherical (|b - a| < {SPHERICAL_TOL:g} R)"
+        along = ax[1] if self.shape == "x1" else ax[0]
+        return f"Fig. 3: steady drop elongated along {along}"
+
+    def check_names(self, settings):
+        names = [self._shape_check()]
+        if self.shape != "sphere":
+            names.append("Fig. 3: the elongation is steady at t_end")
+        if self.speed:
+            names.append(f"Fig. 9: D(t) {self.speed} than the N/N baseline")
+        names += ["Fig. 3: a defect core at t_end", "drop volume loss"]
+        return names
+
+    # --- the problem ---------------------------------------------------------------------------
+    def cahn_for(self, level, settings) -> float:
+        return settings["cahn"] if level == 0 else LEVEL_CAHN[level]
+
+    def problem(self, level, settings, newtonian=False) -> NematicDropProblem:
+        cahn = self.cahn_for(level, settings)
+        key = preset_name(self.geometry)
+        base = m.preset(key)
+        par = m.preset(
+            key,
+            eps=cahn * base.R,
+            gamma=mobility_si(self.geometry, cahn),
+            sigma=base.L1 / (settings["l_ec"] * base.R),
+            W_s=base.L1 / (settings["l_e"] * base.R),
+        )
+        g = m.DROP_GEOMETRY[key]
+        return NematicDropProblem(
+            self.geometry,
+            self.drop,
+            self.anchoring,
+            tuple(par.as_dict().items()),
+            director=self.director,
+            a0=g["a0"] / par.R,
+            b0=g["b0"] / par.R,
+            domain_half=settings["domain_half"],
+            t_end=settings["t_end"],
+            cells_per_eps=settings["cells_per_eps"],
+            fine_extent=settings["fine_extent"],
+            rtol=settings["rtol"],
+            dt_max=NN_DT_MAX if newtonian else DT_MAX,
+            newtonian=newtonian,
+            wall_phase=settings["wall_phase"],
+        )
+
+    def retraction_problem(self, p: NematicDropProblem) -> RetractionProblem:
+        """The N/N baseline for the Newtonian drop solver (capillary units: sigma = eta = R = 1).
+
+        Mobility: gamma eta_i / R^2 (the same SI gamma); Re = rho_i sigma R / eta_i^2.
+        """
+        par = m.Parameters(**dict(p.parameters))
+        return RetractionProblem(
+            self.geometry,
+            (p.b0 - p.a0) / (p.b0 + p.a0),
+            par.eta_n / par.eta_i,
+            p.cahn(),
+            par.gamma * par.eta_i / par.R**2,
+            par.groups()["Re"],
+            p.t_end,
+            (),
+            p.domain_half,
+            p.cells_per_eps,
+            p.rtol,
+        )
+
+    # --- run ------------------------------------------------------------------------------------
+    def run(self, level, settings, progress=None, workdir=None):
+        self.check_level(level)
+        solve = load(settings["solver"])
+        p = self.problem(level, settings)
+        cost = Cost()
+        with Timer(cost):
+            table, c = solve(p, progress=progress, **_checkpoint(workdir, f"{self.name}"))
+            base, cb = self.baseline(level, settings, p, progress)
+        return self.assemble(level, settings, p, table, c, base, cb, cost)
+
+    def baseline(self, level, settings, p, progress=None):
+        """The N/N run of Fig. 9: (table, cost) of the chosen baseline solver."""
+        if settings["baseline"] == "same-solver":
+            return load(settings["solver"])(self.problem(level, settings, newtonian=True), progress=progress)
+        return load(settings["retraction_solver"])(self.retraction_problem(p), progress=progress)
+
+    def assemble(self, level, settings, p, table, c, base, cb, cost) -> Run:
+        """The Run of a nematic run (table, cost c) and its N/N baseline (base, cb)."""
+        for cc in (c, cb):
+            cost.dofs += int(cc["dofs"])
+            cost.steps += int(cc["steps"])
+            cost.newton_iterations += int(cc.get("newton_iterations", 0))
+            cost.linear_solver = cc.get("linear_solver", "")
+        table = table.copy()
+        table["D_NN"] = np.interp(table.t, base.t, base.D)
+        table["b_minus_a_NN"] = np.interp(table.t, base.t, base.b - base.a)
+        # observables are finite numbers (docs/results_format.md): the core positions, undefined
+        # while there is no core, go to a table (blank there)
+        cores = table[["t", *CORE_COLUMNS]].copy()
+        table = table.drop(columns=[c for c in CORE_COLUMNS if c != "cores"])
+        base = base.drop(columns=[c for c in CORE_COLUMNS if c in base and c != "cores"])
+        fitted = fit_rate(base.t, base.D, 0.05 * base.D.iloc[0], 0.5 * base.D.iloc[0])
+        params = {
+            **settings,
+            "case": self.case,
+            "geometry": self.geometry,
+            "drop": self.drop,
+            "anchoring": self.anchoring,
+            "director": self.director,
+            "cahn_used": p.cahn(),
+            "mobility_si": dict(p.parameters)["gamma"],
+            "decay_rate_NN": fitted,
+            "wall_seconds_nematic": float(c["wall_seconds"]),
+            "wall_seconds_NN": float(cb["wall_seconds"]),
+            "dofs_nematic": int(c["dofs"]),
+            "q_e": float(c.get("q_e", math.nan)),
+        }
+        return Run(self.name, level, params, table, cost, tables={"baseline": base, "cores": cores})
+
+    # --- checks ---------------------------------------------------------------------------------
+    def checks(self, run):
+        obs, par = run.observables, run.parameters
+        last = obs.iloc[-1]
+        t_end = float(last.t)
+        e = float(last.b - last.a)
+        e_nn = float(last.b_minus_a_NN)
+        out = []
+        ax = AXIS_NAMES[self.geometry]
+        if self.shape == "sphere":
+            out.append(
+                self.verdict(
+                    self._shape_check(),
+                    abs(e),
+                    0.0,
+                    SPHERICAL_TOL,
+                    abs(e) < SPHERICAL_TOL,
+                    f"t = {t_end:g}: b - a = {e:.4g} (N/N: {e_nn:.4g}); a = {last.a:.4f}, b = {last.b:.4f}",
+                )
+            )
+        else:
+            sign = 1.0 if self.shape == "x1" else -1.0
+            value = sign * e
+            ok = value > 0 and value > REMNANT_FACTOR * abs(e_nn)
+            along = ax[1] if self.shape == "x1" else ax[0]
+            out.append(
+                self.verdict(
+                    self._shape_check(),
+                    value,
+                    REMNANT_FACTOR * abs(e_nn),
+                    REMNANT_FACTOR,
+                    ok,
+                    f"t = {t_end:g}: elongation along {along} = {value:.4g} R (b - a = {e:.4g}; a = "
+                    f"{last.a:.4f}, b = {last.b:.4f}); must be > 0 and > {REMNANT_FACTOR:g} x the N/N's "
+                    f"|b - a| = {abs(e_nn):.3g}",
+                )
+            )
+            rate = late_rate(obs.t.values, (obs.b - obs.a).values)
+            k_nn = float(par.get("decay_rate_NN") or math.nan)
+            ok = math.isfinite(rate) and math.isfinite(k_nn) and rate < STEADY_FRACTION * k_nn
+            out.append(
+                self.verdict(
+                    "Fig. 3: the elongation is steady at t_end",
+                    rate,
+                    k_nn,
+                    STEADY_FRACTION,
+                    ok,
+                    f"|d ln|b - a|/dt| over the last fifth of t = {rate:.3g} against "
+                    f"{STEADY_FRACTION:g} x the N/N decay rate {k_nn:.3g}",
+                )
+            )
+        t_c = min(FIG9_TIME, t_end)
+        D = float(np.interp(t_c, obs.t, obs.D))
+        D_nn = float(np.interp(t_c, obs.t, obs.D_NN))
+        ratio = D / D_nn if D_nn != 0 else math.nan
+        cross = _crossing(obs)
+        if self.speed:
+            ok = ratio > 1 + SPEED_TOL if self.speed == "slower" else ratio < 1 - SPEED_TOL
+            out.append(
+                self.verdict(
+                    f"Fig. 9: D(t) {self.speed} than the N/N baseline",
+                    ratio,
+                    1.0,
+                    SPEED_TOL,
+                    bool(ok),
+                    f"D / D_NN at t = {t_c:g}: {D:.4g} / {D_nn:.4g}; D - D_NN changes sign at t = {cross}",
+                )
+            )
+        n = int(last.cores)
+        cores = run.tables.get("cores")
+        where = cores.iloc[-1] if cores is not None and len(cores) else {}
+        x0, x1, d_s = (float(where.get(k, math.nan)) for k in ("core_x0", "core_x1", "d_s"))
+        out.append(
+            self.verdict(
+                "Fig. 3: a defect core at t_end",
+                n,
+                1,
+                0,
+                n >= 1,
+                f"{n} core(s) in the quarter at t = {t_end:g} (paper: {self.defects}); nearest the "
+                f"interface at ({x0:.3g}, {x1:.3g}), d_s = {d_s:.3g} R",
+            )
+        )
+        loss = abs(float(last.volume) / float(obs.volume.iloc[0]) - 1.0)
+        out.append(
+            self.verdict(
+                "drop volume loss",
+                loss,
+                0.0,
+                VOLUME_TOL,
+                loss <= VOLUME_TOL,
+                f"|V(t_end)/V(0) - 1| at mobility {par.get('mobility_si', math.nan):.3g} m^2/(Pa s); not "
+                f"judged: the phi = 0 contour's R_eq changed by {_shrink(obs)} (Cahn-Hilliard shrinkage "
+                "into the bulk shift of phi)",
+            )
+        )
+        return out
+
+    def report_section(self, run, out_dir):
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from lcverify.report import markdown_table
+
+        obs = run.observables
+        base = run.tables.get("baseline")
+        fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
+        ax[0].semilogy(obs.t, np.abs(obs.D), label=f"Case {self.case}")
+        if base is not None:
+            ax[0].semilogy(base.t, np.abs(base.D), "k--", label="N/N")
+        ax[0].set_xlim(0, min(FIG9_TIME, float(obs.t.iloc[-1])))
+        ax[0].set_xlabel("t  [eta_i R / sigma]")
+        ax[0].set_ylabel("|D|")
+        ax[0].legend()
+        for k in ("F_m", "F_LdG", "F_e", "F_a", "F"):
+            ax[1].plot(obs.t, obs[k] - obs[k].iloc[-1], label=k)
+        ax[1].set_xlabel("t")
+        ax[1].set_ylabel("F(t) - F(t_end)  [L1 R]")
+        ax[1].legend(fontsize=8)
+        cores = run.tables.get("cores")
+        if cores is not None:
+            ax[2].plot(cores.t, cores.d_s, ".-")
+        ax[2].set_xlabel("t")
+        ax[2].set_ylabel("d_s  [R]")
+        fig.suptitle(self.name, fontsize=10)
+        fig.tight_layout()
+        path = out_dir / "figures" / f"{self.name}.png"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        step = max(1, len(obs) // 20)
+        return f"## D(t), energies, d_s\n\n![case](figures/{path.name})\n\n" + markdown_table(
+            pd.DataFrame(obs.iloc[::step])
+        )
+
+
+def _shrink(obs) -> str:
+    """R_eq(t_end) / R_eq(0) - 1 as a percentage, or 'n/a' for results without R_eq."""
+    if "R_eq" not in obs:
+        return "n/a"
+    return f"{100 * (float(obs.R_eq.iloc[-1]) / float(obs.R_eq.iloc[0]) - 1):+.1f} %"
+
+
+def _crossing(obs) -> str:
+    """The first time D - D_NN changes sign after t = 0 (interpolated), or 'never'."""
+    d = (obs.D - obs.D_NN).values[1:]
+    t = obs.t.values[1:]
+    i = np.nonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)[0]
+    if not len(i):
+        return "never"
+    j = i[0]
+    return f"{t[j] - d[j] * (t[j + 1] - t[j]) / (d[j + 1] - d[j]):.3g}"
+
+
+def _make(n: int) -> SeedCase:
+    geo, drop, anch, director, shape, speed, _ = CASES[n]
+    host = "isotropic" if drop == "nematic" else "nematic"
+    cls = type(
+        f"SeedCase{n}",
+        (SeedCase,),
+        {
+            "case": n,
+            "name": f"seed-case-{n}",
+            "summary": f"Fig. 3 Case {n}: {drop} drop in a{'n' if host == 'isotropic' else ''} {host} host, "
+            f"{anch} anchoring, {geo}: steady shape (Fig. 3) and D(t) against N/N (Fig. 9)",
+        },
+    )
+    return cls()
+
+
+SCENES = [_make(n) for n in range(1, 9)]
