@@ -66,7 +66,7 @@ Checks (each names its source):
   than ``VOLUME_TOL`` = 1 % (as the project's other drop scenes). With natural walls the weak
   form conserves int phi, so this checks the discrete conservation; with ``wall_phase=fixed``
   (the paper's walls) the wall is a Cahn-Hilliard sink and, at the scaled mobility, the check
-  fails by t = 40 (Case 4: 8 %).
+  fails by t = 40 (Case 4, an exploratory run: 8 %).
 
 Levels. The appendix eps = 0.02 R needs ~10^6 unknowns on this quarter domain, beyond a
 2-core machine in minutes. Level 0 (the default) uses eps = ``cahn`` = 0.1 R (Cahn 0.1), 2 cells
@@ -76,7 +76,8 @@ gamma_0 at eps_0 = 0.02 R (docs/retraction_theory.md; 25 gamma_0 at level 0) and
 when the retraction is over but the defects are still moving (the paper reaches its steady
 state near t = 200). Level 1: eps = 0.04 R. Level 2: the paper's eps = 0.02 R and gamma_0 (the
 appendix values). ``t_end`` applies at every level.
-Cost at level 0 on 2 shared cores: 4-9 min (nematic run 64 010 unknowns; the N/N run ~1 min).
+Cost at level 0 on 2 shared cores: 3-9 min (nematic run 64 010 unknowns, N/N run ~30 s; measured
+161-299 s per case at load average ~2, 230-526 s at 4-8; peak memory 1.1 GB).
 """
 
 from __future__ import annotations
@@ -330,6 +331,13 @@ class SeedCase(Scene):
         e_nn = float(last.b_minus_a_NN)
         out = []
         ax = AXIS_NAMES[self.geometry]
+        t_c = min(FIG9_TIME, t_end)
+        D = float(np.interp(t_c, obs.t, obs.D))
+        base = run.tables.get("baseline")  # the N/N run's own steps (<= NN_DT_MAX): no second interpolation
+        src = (base.t, base.D) if base is not None and "D" in base else (obs.t, obs.D_NN)
+        D_nn = float(np.interp(t_c, *src))
+        ratio = D / D_nn if D_nn != 0 else math.nan
+        cross = _crossing(obs)
         if self.shape == "sphere":
             out.append(
                 self.verdict(
@@ -338,7 +346,9 @@ class SeedCase(Scene):
                     0.0,
                     SPHERICAL_TOL,
                     abs(e) < SPHERICAL_TOL,
-                    f"t = {t_end:g}: b - a = {e:.4g} (N/N: {e_nn:.4g}); a = {last.a:.4f}, b = {last.b:.4f}",
+                    f"t = {t_end:g}: b - a = {e:.4g} (N/N: {e_nn:.4g}); a = {last.a:.4f}, b = {last.b:.4f}; "
+                    f"Fig. 9, not judged: D / D_NN at t = {t_c:g}: {D:.4g} / {D_nn:.4g}, D - D_NN changes "
+                    f"sign at t = {cross}",
                 )
             )
         else:
@@ -372,11 +382,6 @@ class SeedCase(Scene):
                     f"{STEADY_FRACTION:g} x the N/N decay rate {k_nn:.3g}",
                 )
             )
-        t_c = min(FIG9_TIME, t_end)
-        D = float(np.interp(t_c, obs.t, obs.D))
-        D_nn = float(np.interp(t_c, obs.t, obs.D_NN))
-        ratio = D / D_nn if D_nn != 0 else math.nan
-        cross = _crossing(obs)
         if self.speed:
             ok = ratio > 1 + SPEED_TOL if self.speed == "slower" else ratio < 1 - SPEED_TOL
             out.append(

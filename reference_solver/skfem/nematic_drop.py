@@ -31,10 +31,10 @@ Domain: the quarter [0, L]^2 of the (x, y) plane (planar) or of the meridional (
   nematic host, +1 for an isotropic one, as the paper "specify the phase"). Fixed, the wall is
   a sink of the Cahn-Hilliard transport (the weak form loses the wall rows of the phi equation,
   so int phi is no longer conserved): at the default level's mobility (25 gamma_0) Case 4 lost
-  8 % of its drop volume by t = 40; natural, int phi is conserved to the Newton tolerance.
-  With a nematic host the far
-  field Q = q_e (e_y e_y - I/3) (planar; e_z e_z axisymmetric), "oriented in the vertical
-  direction at equilibrium order" (Sec. III). With an isotropic host Q is natural there.
+  8 % of its drop volume by t = 40 (an exploratory run); natural, int phi is conserved up to the
+  Newton tolerance and the weakly divergence-free advection. With a nematic host the far field
+  Q = q_e (e_y e_y - I/3) (planar; e_z e_z axisymmetric), "oriented in the vertical direction at
+  equilibrium order" (Sec. III). With an isotropic host Q is natural there.
 * One pressure DOF fixed (at the corner (L, L)).
 
 Initial state: the drop (phi = -1 for a nematic drop, +1 for an isotropic drop in a nematic host)
