@@ -25,6 +25,25 @@ from lcverify import model as m  # noqa: E402
 from lcverify.scenes import get  # noqa: E402
 
 
+def _result_lines(tmp_path, name: str, script: str) -> dict[int, str]:
+    """Run ``script`` under mpirun with 1 and 2 processes: {n: the text after its RESULT line}."""
+    if shutil.which("mpirun") is None:
+        pytest.skip("mpirun is not installed")
+    path = tmp_path / name
+    path.write_text(script)
+    env = dict(
+        os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1"
+    )
+    out = {}
+    for n in (1, 2):
+        cmd = ["mpirun", "-n", str(n), "--oversubscribe", sys.executable, str(path)]
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT "))
+        out[n] = line[len("RESULT ") :]
+    return out
+
+
 def _check(scene, solver):
     run = get(scene).run(0, get(scene).resolve({"solver": solver}))
     return run, get(scene).checks(run)
@@ -88,20 +107,7 @@ if MPI.COMM_WORLD.rank == 0:
 
 @pytest.mark.mpi
 def test_mpi_two_processes_give_the_serial_errors(tmp_path):
-    if shutil.which("mpirun") is None:
-        pytest.skip("mpirun is not installed")
-    script = tmp_path / "mms_mpi.py"
-    script.write_text(MPI_SCRIPT)
-    env = dict(
-        os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1"
-    )
-    results = {}
-    for n in (1, 2):
-        cmd = ["mpirun", "-n", str(n), "--oversubscribe", sys.executable, str(script)]
-        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
-        assert proc.returncode == 0, proc.stderr[-2000:]
-        line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT "))
-        results[n] = json.loads(line[len("RESULT ") :])
+    results = {n: json.loads(text) for n, text in _result_lines(tmp_path, "mms_mpi.py", MPI_SCRIPT).items()}
     for serial, parallel in zip(results[1], results[2]):
         assert parallel[2] == serial[2]  # the same global DOFs
         assert parallel[0] == pytest.approx(serial[0], rel=1e-9)
@@ -144,20 +150,9 @@ if MPI.COMM_WORLD.rank == 0:
 
 @pytest.mark.mpi
 def test_saturn_ring_under_mpi_matches_serial(tmp_path):
-    if shutil.which("mpirun") is None:
-        pytest.skip("mpirun is not installed")
-    script = tmp_path / "saturn_mpi.py"
-    script.write_text(SATURN_SCRIPT)
-    env = dict(
-        os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1"
-    )
     out = {}
-    for n in (1, 2):
-        cmd = ["mpirun", "-n", str(n), "--oversubscribe", sys.executable, str(script)]
-        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
-        assert proc.returncode == 0, proc.stderr[-2000:]
-        line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT "))
-        r_ring, F, dofs = line.split()[1:]
+    for n, text in _result_lines(tmp_path, "saturn_mpi.py", SATURN_SCRIPT).items():
+        r_ring, F, dofs = text.split()
         out[n] = (float(r_ring), float(F), int(dofs))
     assert out[1][2] == out[2][2]
     assert out[2][0] == pytest.approx(out[1][0], rel=1e-9)

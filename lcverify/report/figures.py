@@ -46,6 +46,12 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+def scene_figure(fig, out_dir: Path, name: str) -> Path:
+    """Save a scene's report figure as out_dir/figures/NAME.png (110 dpi) and close it."""
+    fig.set_dpi(110)
+    return _save(fig, Path(out_dir) / "figures" / f"{name}.png")
+
+
 def _loglog_groups(ax, table, x, title, xlabel):
     for key, g in table.groupby(["case", "field", "norm"], sort=False):
         g = g.sort_values(x, ascending=x != "dofs")

@@ -288,12 +288,8 @@ class DefectAnnihilation(Scene):
         return out
 
     def report_section(self, run, out_dir):
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         from lcverify.report import markdown_table
+        from lcverify.report.figures import plt, scene_figure
 
         obs = run.observables
         fig, ax = plt.subplots(1, 2, figsize=(9, 3.6))
@@ -306,11 +302,7 @@ class DefectAnnihilation(Scene):
         ax[1].set_xlabel("t")
         ax[1].set_ylabel("d^2")
         fig.suptitle(self.name, fontsize=10)
-        fig.tight_layout()
-        path = out_dir / "figures" / f"{self.name}.png"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        path = scene_figure(fig, out_dir, self.name)
         return (
             f"## Cores over time\n\n![cores](figures/{path.name})\n\n## Runs\n\n"
             + markdown_table(run.tables["ladder"])
@@ -324,6 +316,9 @@ class DefectAnnihilationBackflow(DefectAnnihilation):
         "+1/2 and -1/2 disclinations annihilate with backflow: the +1/2 is faster, the meeting point shifts"
     )
     backflow = True
+    #: the quick suite's pair starts 8 ell_c apart (the default 10: 1.6x the cells): every check
+    #: passes there too (v+/v- 1.33, x_meet -0.39 ell_c, t_ann converged to 0.17 %)
+    report_settings = {"d0": 8.0}
 
 
 SCENES = [DefectAnnihilation(), DefectAnnihilationBackflow()]

@@ -242,12 +242,8 @@ class SaturnRing(Scene):
         return out
 
     def report_section(self, run, out_dir):
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         from lcverify.report import markdown_table
+        from lcverify.report.figures import plt, scene_figure
 
         obs = run.tables["runs"]
         size = obs[obs.ladder == "size"].sort_values("coherence_over_radius")
@@ -262,11 +258,7 @@ class SaturnRing(Scene):
         ax[1].set_xlabel("cells per ell_c")
         ax[1].set_ylabel("r_ring / a")
         ax[1].set_title(f"mesh ladder, a/ell_c = {run.parameters['radius_over_coherence']:g}", fontsize=9)
-        fig.tight_layout()
-        path = out_dir / "figures" / f"{self.name}.png"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        path = scene_figure(fig, out_dir, self.name)
         return f"## Ring radius\n\n![ring](figures/{path.name})\n\n## Runs\n\n" + markdown_table(obs) + "\n"
 
 

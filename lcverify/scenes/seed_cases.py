@@ -425,12 +425,8 @@ class SeedCase(Scene):
         return out
 
     def report_section(self, run, out_dir):
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         from lcverify.report import markdown_table
+        from lcverify.report.figures import plt, scene_figure
 
         obs = run.observables
         base = run.tables.get("baseline")
@@ -453,11 +449,7 @@ class SeedCase(Scene):
         ax[2].set_xlabel("t")
         ax[2].set_ylabel("d_s  [R]")
         fig.suptitle(self.name, fontsize=10)
-        fig.tight_layout()
-        path = out_dir / "figures" / f"{self.name}.png"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        path = scene_figure(fig, out_dir, self.name)
         step = max(1, len(obs) // 20)
         return f"## D(t), energies, d_s\n\n![case](figures/{path.name})\n\n" + markdown_table(
             pd.DataFrame(obs.iloc[::step])
@@ -482,6 +474,13 @@ def _crossing(obs) -> str:
     return f"{t[j] - d[j] * (t[j + 1] - t[j]) / (d[j + 1] - d[j]):.3g}"
 
 
+#: the quick suite (make verify) stops at t = 20: every check of Cases 1-6 and 8 gives the same
+#: verdict on the stored t = 40 runs cut at t = 16, 20, 24 or 30; Case 7's nearly-spherical drop
+#: (|b - a| = 0.0159 at t = 20, 0.0108 at t = 30) needs the whole default window
+REPORT_T_END = 20.0
+REPORT_SETTINGS = {7: {}}
+
+
 def _make(n: int) -> SeedCase:
     geo, drop, anch, director, shape, speed, _ = CASES[n]
     host = "isotropic" if drop == "nematic" else "nematic"
@@ -491,6 +490,7 @@ def _make(n: int) -> SeedCase:
         {
             "case": n,
             "name": f"seed-case-{n}",
+            "report_settings": REPORT_SETTINGS.get(n, {"t_end": REPORT_T_END}),
             "summary": f"Fig. 3 Case {n}: {drop} drop in a{'n' if host == 'isotropic' else ''} {host} host, "
             f"{anch} anchoring, {geo}: steady shape (Fig. 3) and D(t) against N/N (Fig. 9)",
         },
