@@ -99,7 +99,7 @@ def cmd_check(args) -> int:
                 )
             )
         else:
-            mark = "PASS" if v.passed else "FAIL"
+            mark = "PASS" if v.passed else ("FAIL (known)" if v.check in scene.known_failures else "FAIL")
             print(
                 f"{mark}  {v.check}: value {v.value:.6g}, reference {v.reference:.6g}, "
                 f"tolerance {v.tolerance:.3g}  [{v.detail}]"

@@ -8,6 +8,7 @@ The problem specifications below are what such callables receive.
 from __future__ import annotations
 
 import importlib
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -56,6 +57,16 @@ def resolve(name: str, value: float, minimum: float, what: str) -> None:
         raise SettingError(
             f"{name} = {value!r}: the mesh is too coarse to resolve {what}; need {name} >= {minimum:g}"
         )
+
+
+def positive(name: str, value) -> None:
+    """Refuse a parameter that must be a finite positive number."""
+    try:
+        ok = math.isfinite(value) and value > 0
+    except TypeError:
+        ok = False
+    if not ok:
+        raise SettingError(f"{name} = {value!r}: must be a finite number > 0")
 
 
 @dataclass(frozen=True)
@@ -146,7 +157,11 @@ class RetractionProblem:
     D0 = (b - a)/(b + a) and the area (planar, a b = 1) or volume (a^2 b = 1) of the unit drop.
     Quarter domain [0, L]^2 with symmetry on x0 = 0 and x1 = 0 and free-slip walls at L.
     The implementation returns a table with columns t, a, b, D, volume, at the times in
-    ``outputs`` (empty: at every time step it takes).
+    ``outputs`` (empty: at every time step it takes); the hard-* scenes also read phi_min,
+    phi_max (over the nodes) and finite (1.0 when every unknown is finite, else 0.0).
+    ``reynolds`` = rho_host sigma R / eta_host^2; ``density_ratio`` = rho_drop / rho_host
+    (enters only through the inertia, so only when reynolds > 0). ``dt0``, ``dt_max``: the
+    first and the largest time step (eta_host R / sigma); None leaves them to the implementation.
     """
 
     geometry: str
@@ -160,9 +175,16 @@ class RetractionProblem:
     domain_half: float = 4.0
     cells_per_eps: float = 2.0
     rtol: float = 1e-3
+    density_ratio: float = 1.0
+    dt0: float | None = None
+    dt_max: float | None = None
 
     def __post_init__(self):
         resolve("cells_per_eps", self.cells_per_eps, 1.0, "the interface width eps")
+        positive("density_ratio", self.density_ratio)
+        for name in ("dt0", "dt_max"):
+            if getattr(self, name) is not None:
+                positive(name, getattr(self, name))
 
 
 @dataclass(frozen=True)
@@ -267,7 +289,8 @@ class NematicDropProblem:
     has the far field q_e (e_1 e_1 - I/3) on the outer walls. The drop starts as the ellipse
     (spheroid) x0^2/a0^2 + x1^2/b0^2 = 1 at rest in the quarter [0, L]^2 (symmetry on x0 = 0 and
     x1 = 0, free-slip walls at L; ``wall_phase``: phi natural there, or fixed to the host's value
-    as in the paper). ``threshold``: (phi_c, d) of Sec. II D. ``newtonian``: the N/N baseline,
+    as in the paper). ``threshold``: (phi_c, d) of Sec. II D, or None for none (c = (1 - phi)/2 and
+    the full advection of Q everywhere). ``newtonian``: the N/N baseline,
     the same problem with both fluids Newtonian (no Q).
 
     The implementation returns (table, cost): the table has one row per output time with
@@ -292,7 +315,7 @@ class NematicDropProblem:
     rtol: float = 1e-3
     dt0: float = 1e-3
     dt_max: float = 2.0
-    threshold: tuple = (0.9, 0.05)
+    threshold: tuple | None = (0.9, 0.05)  # None: no thresholding
     newtonian: bool = False
     wall_phase: str = "natural"  # or "fixed": phi = the host's value on the outer walls (the paper)
 

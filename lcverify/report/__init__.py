@@ -30,7 +30,8 @@ def markdown_table(df: pd.DataFrame, float_format: str = "{:.4g}") -> str:
     return "\n".join([head, rule, *rows])
 
 
-def verdict_table(verdicts) -> str:
+def verdict_table(verdicts, scene=None) -> str:
+    """The verdicts as a table; with ``scene``, its known failures are marked and explained."""
     df = pd.DataFrame(
         [
             {
@@ -38,13 +39,28 @@ def verdict_table(verdicts) -> str:
                 "value": v.value,
                 "reference": v.reference,
                 "tolerance": v.tolerance,
-                "status": "PASS" if v.passed else "**FAIL**",
+                "status": scene.status(v) if scene else ("PASS" if v.passed else "**FAIL**"),
                 "detail": v.detail,
             }
             for v in verdicts
         ]
     )
-    return markdown_table(df)
+    table = markdown_table(df)
+    known = [v for v in verdicts if scene and scene.status(v) == "KNOWN FAIL"]
+    if known:
+        table += "\n\nKnown failures of the reference solver (measured, not yet fixed):\n\n" + "\n".join(
+            f"- *{v.check}*: {scene.known_failures[v.check]}" for v in known
+        )
+    return table
+
+
+def scene_status(scene, verdicts) -> str:
+    """A scene's line in the summary: PASS, PASS with known failures, or **FAIL**."""
+    marks = [scene.status(v) for v in verdicts]
+    if "**FAIL**" in marks:
+        return "**FAIL**"
+    known = marks.count("KNOWN FAIL")
+    return f"PASS ({known} known failure{'s' if known > 1 else ''})" if known else "PASS"
 
 
 def _run_and_store(name: str, level: int | None, stored: str) -> str:
@@ -121,7 +137,7 @@ def write_report(
             f"{run.cost.newton_iterations} Newton iterations, "
             f"{run.cost.wall_seconds:.2f} s wall, peak memory {run.cost.peak_memory_mb:.0f} MB.\n",
             "## Checks\n",
-            verdict_table(verdicts) + "\n",
+            verdict_table(verdicts, scene) + "\n",
         ]
         if hasattr(scene, "report_section"):
             page.append(scene.report_section(run, out))
@@ -142,15 +158,17 @@ def write_report(
     summary_rows, sections = [], []
     for name in order:
         verdicts, wall = results[name]
+        scene = scenes.get(name) if name in scenes.names() else None
         for v in verdicts:
             summary_rows.append(
                 {
                     "scene": f"[{name}]({name}.md)",
                     "check": v.check,
-                    "status": "PASS" if v.passed else "**FAIL**",
+                    "status": scene.status(v) if scene else ("PASS" if v.passed else "**FAIL**"),
                 }
             )
-        sections.append((name, all(v.passed for v in verdicts), wall))
+        plain = "PASS" if all(v.passed for v in verdicts) else "**FAIL**"
+        sections.append((name, scene_status(scene, verdicts) if scene else plain, wall))
     prov = provenance()
     lines = [
         "# lcverify verification summary\n",
@@ -159,8 +177,8 @@ def write_report(
         markdown_table(
             pd.DataFrame(
                 [
-                    {"scene": f"[{n}]({n}.md)", "status": "PASS" if ok else "**FAIL**", "wall seconds": t}
-                    for n, ok, t in sections
+                    {"scene": f"[{n}]({n}.md)", "status": status, "wall seconds": t}
+                    for n, status, t in sections
                 ]
             )
         )

@@ -7,6 +7,8 @@ from lcverify.scenes.base import Scene, SettingError, Verdict
 from lcverify.scenes.defect_annihilation import SCENES as DEFECT_SCENES
 from lcverify.scenes.energy_decay import SCENES as ENERGY_SCENES
 from lcverify.scenes.hard_cases import SCENES as HARD_SCENES
+from lcverify.scenes.hard_drops import SCENES as HARD_DROP_SCENES
+from lcverify.scenes.hard_nematic import SCENES as HARD_NEMATIC_SCENES
 from lcverify.scenes.mms_chns import SCENES as MMS_CHNS_SCENES
 from lcverify.scenes.mms_nematic import SCENES as MMS_NEMATIC_SCENES
 from lcverify.scenes.mms_scalar import SCENES as MMS_SCALAR_SCENES
@@ -47,6 +49,8 @@ for _scene in (
     + SEED_CASE_SCENES
     + ENERGY_SCENES
     + HARD_SCENES
+    + HARD_DROP_SCENES
+    + HARD_NEMATIC_SCENES
 ):
     register(_scene)
 

@@ -74,6 +74,10 @@ class Scene:
     default_level: int = 0
     #: settings the report (make verify) uses, to keep the quick suite quick; {} = defaults
     report_settings: dict = {}
+    #: checks this scene's reference run is known to fail, {check name: the measured reason}. They
+    #: still fail (``lcverify check`` exits 1, the pytest plugin fails them); the report marks them
+    #: KNOWN FAIL with the reason, and its test accepts a failure only when it is listed here.
+    known_failures: dict[str, str] = {}
     #: the problem kind an implementation must solve ("scalar", "coupled", "retraction"), or
     #: None for scenes that check the model itself
     problem_kind: str | None = None
@@ -110,6 +114,12 @@ class Scene:
 
     def checks(self, run: Run) -> list[Verdict]:
         raise NotImplementedError
+
+    def status(self, v: Verdict) -> str:
+        """PASS, KNOWN FAIL (listed in ``known_failures``) or **FAIL**, for the report."""
+        if v.passed:
+            return "PASS"
+        return "KNOWN FAIL" if v.check in self.known_failures else "**FAIL**"
 
     def verdict(self, check: str, value, reference, tolerance, passed, detail: str = "") -> Verdict:
         return Verdict(self.name, check, value, reference, tolerance, bool(passed), detail)

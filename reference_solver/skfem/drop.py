@@ -26,7 +26,7 @@ from reference_solver.skfem import kinematics as K
 from reference_solver.skfem import linalg
 from reference_solver.skfem.chns import CHNS
 from reference_solver.skfem.spaces import Spaces
-from reference_solver.skfem.stepper import integrate
+from reference_solver.skfem.stepper import StepFailure, StepStats, integrate
 
 
 def graded_coordinates(h_fine: float, x_fine: float, length: float, growth: float = 1.2) -> np.ndarray:
@@ -120,7 +120,7 @@ def retraction_coefficients(p: RetractionProblem):
         gamma=p.mobility,
         eta_n=p.viscosity_ratio,
         eta_i=1.0,
-        rho_n=max(p.reynolds, 1e-8),
+        rho_n=p.density_ratio * max(p.reynolds, 1e-8),
         rho_i=max(p.reynolds, 1e-8),
         lam=m.lambda_from_sigma(1.0, eps),
         eps=eps,
@@ -174,6 +174,10 @@ def solve_retraction(
 ) -> tuple[pd.DataFrame, dict]:
     """D(t) of a deformed drop; D0 = 0 gives the static drop (with pressure jump and currents).
 
+    Raises :class:`StepFailure` (step, time, reason) when the run cannot continue, also when the
+    density of eq. (17) turns negative; the exception carries ``table`` and ``cost`` of the steps
+    done before it.
+
     ``checkpoint``: a file name; the fingerprint of the problem and the options is added to it,
     so a checkpoint is only resumed by a run of the same problem with the same discretisation.
     """
@@ -196,7 +200,11 @@ def solve_retraction(
     S = Spaces(mesh, ("v", "p", "phi", "mu"), intorder=options.intorder)
     c = retraction_coefficients(p)
     terms = Terms.only(
-        "advect_phi", "korteweg", "viscosity_contrast", *(("inertia",) if p.reynolds > 0 else ())
+        "advect_phi",
+        "korteweg",
+        "viscosity_contrast",
+        *(("inertia",) if p.reynolds > 0 else ()),
+        *(("density_contrast",) if p.density_ratio != 1.0 else ()),
     )
     system = CHNS(S, c, p.geometry, terms)
     phi0 = ellipse_phi(a, b, p.cahn)
@@ -210,6 +218,7 @@ def solve_retraction(
     phi_slice = slice(*S.offsets["phi"])
     rows = []
     bphi = S.bases["phi"]
+    stats = StepStats()
 
     def record(t, x):
         ph = S.split(x)["phi"]
@@ -226,32 +235,45 @@ def solve_retraction(
                 "volume": vol,
                 "pressure_jump": _pressure_jump(S.bases["p"], parts["p"], p.geometry),
                 "max_speed": float(np.max(np.hypot(parts["v"][0::2], parts["v"][1::2]))),
+                "phi_min": float(np.min(ph)),
+                "phi_max": float(np.max(ph)),
+                "finite": float(np.all(np.isfinite(x))),
             }
         )
+        if p.reynolds > 0:
+            _refuse_negative_density(c, rows[-1], stats.accepted, t)
 
-    stats = integrate(
-        system,
-        x0,
-        fixed,
-        0.0,
-        p.t_end,
-        dt0=options.dt0,
-        error_slice=phi_slice,
-        outputs=None if not p.outputs else p.outputs,
-        on_output=record,
-        rtol=p.rtol,
-        atol=p.rtol,
-        dt_max=options.dt_max,
-        progress=progress,
-        history_fields=("v", "phi") if p.reynolds > 0 else ("phi",),
-        checkpoint=checkpoint,
-        checkpoint_every=checkpoint_every,
-        payload=lambda saved=None: _rows(rows, saved),
-        newton_rtol=options.newton_rtol,
-        jacobian_fast=options.jacobian_fast,
-    )
-    table = pd.DataFrame(rows)
-    cost = {
+    try:
+        integrate(
+            system,
+            x0,
+            fixed,
+            0.0,
+            p.t_end,
+            dt0=options.dt0 if p.dt0 is None else p.dt0,
+            error_slice=phi_slice,
+            outputs=None if not p.outputs else p.outputs,
+            on_output=record,
+            rtol=p.rtol,
+            atol=p.rtol,
+            dt_max=options.dt_max if p.dt_max is None else p.dt_max,
+            progress=progress,
+            history_fields=("v", "phi") if p.reynolds > 0 else ("phi",),
+            checkpoint=checkpoint,
+            checkpoint_every=checkpoint_every,
+            payload=lambda saved=None: _rows(rows, saved),
+            newton_rtol=options.newton_rtol,
+            jacobian_fast=options.jacobian_fast,
+            stats=stats,
+        )
+    except StepFailure as exc:
+        exc.table, exc.cost = pd.DataFrame(rows), _cost(S, stats)  # what was done before it stopped
+        raise
+    return pd.DataFrame(rows), _cost(S, stats)
+
+
+def _cost(S, stats):
+    return {
         "dofs": S.N,
         "steps": stats.accepted,
         "rejected_steps": stats.rejected,
@@ -261,7 +283,20 @@ def solve_retraction(
         "linear_solver": linalg.choose(),
         "resumed": stats.resumed,
     }
-    return table, cost
+
+
+def _refuse_negative_density(c, row, step, t):
+    """Stop when rho(phi) of eq. (17), linear in phi, is <= 0 at the nodal extremes of phi: with
+    phi beyond -1 or 1 (the Cahn-Hilliard bulk shift) and a large density ratio, the lighter
+    phase's density turns negative and the momentum equation (16) loses its meaning."""
+    for phi in (row["phi_min"], row["phi_max"]):
+        rho = m.density(phi, c)
+        if not rho > 0:
+            raise StepFailure(
+                f"step {step} at t = {t:.6g}: the density of eq. (17) is {rho:.3g} <= 0 at "
+                f"phi = {phi:.5f} (rho_drop/rho_host = {c.rho_n / c.rho_i:g}); the momentum "
+                "equation is not defined there"
+            )
 
 
 def _rows(rows, saved):

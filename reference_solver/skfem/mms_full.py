@@ -19,7 +19,10 @@ from reference_solver.skfem import bdf, reduced
 from reference_solver.skfem import kinematics as K
 from reference_solver.skfem.chns import StepContext
 from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, GROUPS, FullModel
-from reference_solver.skfem.newton import newton
+from reference_solver.skfem.newton import JacobianReuse, newton
+
+#: Newton iterations one factorised Jacobian may serve before it is refreshed
+JACOBIAN_FAST = 4
 
 
 def component_functions(p: CoupledProblem, geometry: str) -> tuple[dict, dict]:
@@ -73,6 +76,9 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     past = [exact_vector(t) for t in times]
     t, steps, iterations, solver = times[0], 0, 0, ""
     nsteps = int(round((p.t_end - p.t0) / p.dt)) - (order - 1)
+    # constant dt and order: one factorised Jacobian per Newton system serves later iterations
+    # and steps (modified Newton, refreshed after JACOBIAN_FAST iterations without convergence)
+    kept = {}
     for _ in range(nsteps):
         t_new = t + p.dt
         hist = S.split(bdf.history_term(order, 1.0, past))
@@ -86,10 +92,24 @@ def solve(problem: CoupledProblem) -> CoupledResult:
             for group in system.module_components():
                 inside = np.concatenate([np.arange(*S.offsets[c]) for c in group])
                 frozen = np.union1d(fixed, np.setdiff1d(np.arange(S.N), inside))
-                x, rep = newton(system.residual, lambda y, g=group: system.jacobian(y, g), x, frozen)
+                x, rep = newton(
+                    system.residual,
+                    lambda y, g=group: system.jacobian(y, g),
+                    x,
+                    frozen,
+                    reuse=kept.setdefault(tuple(group), JacobianReuse(fast=JACOBIAN_FAST)),
+                    key=tuple(group),
+                )
                 iterations += rep.iterations
         elif p.coupling == "monolithic":
-            x, rep = newton(system.residual, system.jacobian, guess, fixed)
+            x, rep = newton(
+                system.residual,
+                system.jacobian,
+                guess,
+                fixed,
+                reuse=kept.setdefault("all", JacobianReuse(fast=JACOBIAN_FAST)),
+                key="all",
+            )
             iterations += rep.iterations
         else:
             raise ValueError(f"coupling must be 'monolithic' or 'segregated', got {p.coupling!r}")

@@ -2,8 +2,9 @@ r"""Retraction of a drop with a nematic phase (Qiu, Feng & Loudet 2021, Sec. III
 
 The full model of :mod:`full_model` (modules flow, phase, nematic; H carried as a field): eqs.
 (9)-(21) with the thresholding of Sec. II D (phi_c, d of ``NematicDropProblem.threshold``, on the
-concentration and on the advection of Q), in the paper's units (length R, time eta_i R / sigma,
-energy L1 R, from :meth:`lcverify.model.Parameters.coefficients`):
+concentration and on the advection of Q; ``threshold=None`` switches it off), in the paper's
+units (length R, time eta_i R / sigma, energy L1 R, from
+:meth:`lcverify.model.Parameters.coefficients`):
 
 .. math::
 
@@ -93,7 +94,7 @@ from reference_solver.skfem import kinematics as K
 from reference_solver.skfem import linalg, reduced
 from reference_solver.skfem.drop import axis_crossing, ellipse_phi, graded_coordinates
 from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, FullModel
-from reference_solver.skfem.stepper import integrate
+from reference_solver.skfem.stepper import StepFailure, integrate
 
 #: the nematic phase, for the core search: phi below this (nematic fraction > 3/4)
 CORE_PHASE = -0.5
@@ -160,8 +161,8 @@ class DropSolver:
         self.geo = p.geometry
         self.mesh = mesh_for(p)
         modules = ("flow", "phase") if p.newtonian else ("flow", "phase", "nematic")
-        terms = Terms(threshold=True)
-        self.threshold = m.Threshold(*p.threshold)
+        terms = Terms(threshold=p.threshold is not None)
+        self.threshold = m.Threshold(*p.threshold) if p.threshold is not None else None
         self.system = FullModel(
             self.mesh,
             self.c,
@@ -366,8 +367,20 @@ class DropSolver:
         return row
 
 
-def solve(p: NematicDropProblem, progress=None, checkpoint=None, checkpoint_every=10, intorder: int = 4):
-    """(observables table, cost dict) of a nematic (or, ``newtonian``, N/N) drop retraction."""
+def solve(
+    p: NematicDropProblem,
+    progress=None,
+    checkpoint=None,
+    checkpoint_every=10,
+    intorder: int = 4,
+    extra_observables=None,
+):
+    """(observables table, cost dict) of a nematic (or, ``newtonian``, N/N) drop retraction.
+
+    ``extra_observables(solver, x)``: a dict of more columns for each row (the DropSolver and the
+    state of that step). A :class:`~reference_solver.skfem.stepper.StepFailure` propagates with
+    ``table``, the rows recorded up to the failure, attached.
+    """
     start = time.perf_counter()
     ds = DropSolver(p, intorder=intorder)
     S = ds.S
@@ -378,7 +391,10 @@ def solve(p: NematicDropProblem, progress=None, checkpoint=None, checkpoint_ever
     rows = []
 
     def record(t, x):
-        rows.append(ds.observe(t, x))
+        row = ds.observe(t, x)
+        if extra_observables is not None:
+            row.update(extra_observables(ds, x))
+        rows.append(row)
 
     def payload(saved=None):
         if saved is not None:
@@ -392,27 +408,31 @@ def solve(p: NematicDropProblem, progress=None, checkpoint=None, checkpoint_ever
         stem, ext = os.path.splitext(checkpoint)
         digest = hashlib.sha1((repr(p) + f"intorder={intorder}").encode()).hexdigest()[:12]
         checkpoint = f"{stem}-{digest}{ext or '.npz'}"
-    stats = integrate(
-        ds.system,
-        x0,
-        ds.fixed,
-        0.0,
-        p.t_end,
-        p.dt0,
-        ds.error_slice(),
-        None,
-        record,
-        rtol=p.rtol,
-        atol=p.rtol,
-        dt_max=p.dt_max,
-        progress=progress,
-        history_fields=tuple(f for f in DYNAMIC if f in S.names),
-        checkpoint=checkpoint,
-        checkpoint_every=checkpoint_every,
-        payload=payload,
-        newton_rtol=1e-6,
-        jacobian_fast=8,
-    )
+    try:
+        stats = integrate(
+            ds.system,
+            x0,
+            ds.fixed,
+            0.0,
+            p.t_end,
+            p.dt0,
+            ds.error_slice(),
+            None,
+            record,
+            rtol=p.rtol,
+            atol=p.rtol,
+            dt_max=p.dt_max,
+            progress=progress,
+            history_fields=tuple(f for f in DYNAMIC if f in S.names),
+            checkpoint=checkpoint,
+            checkpoint_every=checkpoint_every,
+            payload=payload,
+            newton_rtol=1e-6,
+            jacobian_fast=8,
+        )
+    except StepFailure as exc:
+        exc.table = pd.DataFrame(rows)
+        raise
     table = pd.DataFrame(rows)
     cost = {
         "dofs": S.N,

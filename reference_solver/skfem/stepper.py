@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from reference_solver.skfem import bdf
+from reference_solver.skfem import bdf, linalg
 from reference_solver.skfem.newton import JacobianReuse, NewtonDivergence, newton
 
 
@@ -94,6 +94,7 @@ def integrate(
     newton_rtol=1e-9,
     newton_max_iter=12,
     jacobian_fast=4,
+    stats: StepStats | None = None,
 ) -> StepStats:
     """Integrate from (t0, x0) to t_end; call on_output(t, x) at each time in ``outputs``
     (the steps are shortened to hit them), or after every accepted step when outputs is None.
@@ -105,8 +106,10 @@ def integrate(
     ``newton_rtol``, ``newton_max_iter``: Newton's step tolerance and iteration limit;
     ``jacobian_fast``: Newton iterations one factorised Jacobian may serve within a step before
     it is refreshed.
+    ``stats``: a :class:`StepStats` filled in place (and returned), so that the counters stay
+    readable when the run stops early: a :class:`StepFailure`, or ``on_output`` raising to end it.
     """
-    stats = StepStats()
+    stats = StepStats() if stats is None else stats
     start = time.perf_counter()
     S = system.S
     times, past = [t0], [x0.copy()]
@@ -117,7 +120,8 @@ def integrate(
     wall_before = 0.0  # wall seconds spent before a checkpoint this run resumes from
     resumed = checkpoint is not None and os.path.exists(checkpoint)
     if resumed:
-        t, dt, times, past, stats, saved = load_checkpoint(checkpoint)
+        t, dt, times, past, loaded, saved = load_checkpoint(checkpoint)
+        vars(stats).update(vars(loaded))
         stats.resumed = True
         wall_before = stats.wall_seconds
         payload(saved)
@@ -159,6 +163,7 @@ def integrate(
             stats.rejected += 1
             dt /= 4.0
             if dt < dt_min:
+                stats.wall_seconds = wall_before + time.perf_counter() - start
                 raise StepFailure(
                     f"step {stats.accepted + 1} at t = {t:.6g}: Newton failed and "
                     f"dt fell below {dt_min:g} ({exc})"
@@ -175,6 +180,7 @@ def integrate(
             stats.rejected += 1
             dt *= max(0.2, 0.9 * est ** (-1.0 / (order + 1)))
             if dt < dt_min:
+                stats.wall_seconds = wall_before + time.perf_counter() - start
                 raise StepFailure(
                     f"step {stats.accepted + 1} at t = {t:.6g}: error estimate "
                     f"{est:.3g} needs dt < {dt_min:g}"
@@ -184,6 +190,7 @@ def integrate(
         times, past = [t] + times[:2], [x] + past[:2]
         stats.accepted += 1
         stats.dt_history.append(dt)
+        stats.wall_seconds = wall_before + time.perf_counter() - start  # kept if on_output ends the run
         if every_step or (pending and abs(t - pending[0]) < 1e-9):
             on_output(t, x)
             if pending:
@@ -199,4 +206,5 @@ def integrate(
             save_checkpoint(checkpoint, t, dt, times, past, stats, payload())
             cache.invalidate()  # a resumed run starts with a fresh Jacobian: so does this one
     stats.wall_seconds = wall_before + time.perf_counter() - start
+    linalg.release()
     return stats
