@@ -316,9 +316,10 @@ class DefectAnnihilationBackflow(DefectAnnihilation):
         "+1/2 and -1/2 disclinations annihilate with backflow: the +1/2 is faster, the meeting point shifts"
     )
     backflow = True
-    #: the quick suite's pair starts 8 ell_c apart (the default 10: 1.6x the cells): every check
-    #: passes there too (v+/v- 1.33, x_meet -0.39 ell_c, t_ann converged to 0.17 %)
-    report_settings = {"d0": 8.0}
+    #: the quick suite's pair starts 6 ell_c apart (the default 10: 2.8x the cells, 96 s against
+    #: 373 s): every check passes there too (v+/v- 1.25, x_meet -0.22 ell_c, t_ann converged to
+    #: 0.57 %; at d0 = 10: 1.40, -0.59, 0.26 %)
+    report_settings = {"d0": 6.0}
 
 
 SCENES = [DefectAnnihilation(), DefectAnnihilationBackflow()]

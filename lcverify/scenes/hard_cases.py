@@ -83,9 +83,9 @@ class Tumbling(DefectAnnihilation):
         "+-1/2 pair with backflow, tumbling nematic (xi = 0.1): completes, finite, eigenvalues of Q in range"
     )
     backflow = True
-    #: the quick suite's pair starts 6 ell_c apart (the default 10: about 2.8x the cells); the
-    #: annihilation time still agrees between 1 and 2 cells per ell_c to 0.4 %
-    report_settings = {"d0": 6.0}
+    #: the quick suite's pair starts 4.5 ell_c apart (the default 10: about 5x the cells; 61 s);
+    #: the annihilation time agrees between 1 and 2 cells per ell_c to 2.8 % (0.4 % at d0 = 6)
+    report_settings = {"d0": 4.5}
     settings = {
         **DefectAnnihilation.settings,
         "xi": Setting(0.1, "flow-alignment parameter (tumbling)", low=0.0, high=2.0),

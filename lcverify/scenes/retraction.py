@@ -381,8 +381,10 @@ class RetractionPlanar(Retraction):
         **Retraction.settings,
         "domain_half": Setting(10.0, "half edge of the box, in R", low=2.0, high=20.0),
     }
-    #: the report runs the ladder cahn 0.08, 0.04, 0.02 (judged: 0.02) and its extrapolation
-    report_settings = {"cahn": 0.02, "rungs": 3}
+    #: the quick suite runs the ladder cahn 0.08, 0.04 (judged: 0.04; 104 s): the third rung, 0.02,
+    #: and the extrapolation (+0.78 %, `--set rungs=3 --set cahn=0.02`, docs/retraction_theory.md)
+    #: cost 170 s more; the axisymmetric scene keeps its three-rung ladder in the report
+    report_settings = {"cahn": 0.04, "rungs": 2}
 
 
 class RetractionAxi(Retraction):
