@@ -13,6 +13,7 @@ from lcverify.errors import SettingError
 from lcverify.protocol import RetractionProblem
 from lcverify.runs import Run
 from lcverify.scenes import hard_drops as hd
+from lcverify.scenes.hard_common import gibbs_thomson_shift
 from reference_solver.skfem.chns import StepContext
 from reference_solver.skfem.drop import solve_retraction
 from reference_solver.skfem.stepper import StepFailure, StepStats, integrate
@@ -124,10 +125,10 @@ def test_gibbs_thomson_shift_balances_the_laplace_jump():
     """mu at phi = -1 - delta from the bulk formula equals sigma kappa / 2 (sigma = 1, kappa = 2)."""
     eps = 1e-3
     lam = 3 * eps / (2 * math.sqrt(2))
-    phi = -1.0 - hd.gibbs_thomson_shift(eps)
+    phi = -1.0 - gibbs_thomson_shift(eps, "axisymmetric")
     mu = lam / eps**2 * (phi**3 - phi)
     assert abs(mu) == pytest.approx(1.0, rel=1e-2)
-    assert hd.gibbs_thomson_shift(0.08) == pytest.approx(0.0377, rel=1e-3)
+    assert gibbs_thomson_shift(0.08, "axisymmetric") == pytest.approx(0.0377, rel=1e-3)
 
 
 def test_density_of_eq_17_turns_negative_just_beyond_minus_one():

@@ -12,6 +12,7 @@ from lcverify import scenes
 from lcverify.errors import SettingError
 from lcverify.runs import Run
 from lcverify.scenes import hard_nematic as hn
+from lcverify.scenes.hard_common import gibbs_thomson_shift
 from reference_solver.skfem import nematic_drop as nd
 from reference_solver.skfem.stepper import StepFailure
 
@@ -184,7 +185,7 @@ def test_phi_outside_the_band_fails(name):
     bad = _failed(name, lambda run: run.tables[f"series_{key}"].__setitem__("phi_min", -1.06))
     assert "phi within the Gibbs-Thomson band" in bad
     assert bad["phi within the Gibbs-Thomson band"].tolerance == pytest.approx(
-        2 * hn.gibbs_thomson_shift(0.1, "planar")
+        2 * gibbs_thomson_shift(0.1, "planar")
     )
 
 

@@ -64,31 +64,21 @@ runs), hard-density-viscosity-ratio 27 s (31 s; 43 k DOFs, two runs).
 from __future__ import annotations
 
 import math
-import re
 import time
 
 import numpy as np
 import pandas as pd
 
 from lcverify.protocol import RetractionProblem, load
-from lcverify.runs import Cost, Run, Timer
-from lcverify.scenes.base import Scene, Setting
+from lcverify.scenes.base import Setting
+from lcverify.scenes.hard_common import VOLUME_TOL, CaseRuns, case_row
 from lcverify.scenes.retraction import RETRACTION_SOLVER, mobility
 
 GEOMETRY = "axisymmetric"
-BAND_FACTOR = 2.0
-VOLUME_TOL = 0.01
 LAPLACE_TOL = 0.01
 SPURIOUS_MAX = 1e-3
 LARGE_STEP_D_TOL = 0.02
 NORMAL_STEPS = (0.02, 0.25)  # dt0, dt_max of drop.DropOptions, used by newtonian-retraction-axi
-CLEAN_FAILURE = re.compile(r"step \d+ at t = [-+0-9.eE]+: \S")
-
-
-def gibbs_thomson_shift(cahn: float, geometry: str = GEOMETRY) -> float:
-    """delta = sqrt(2) kappa eps / 6: the bulk shift of phi at a drop at rest (kappa = 2/R, or 1/R planar)."""
-    kappa = 2.0 if geometry == "axisymmetric" else 1.0
-    return math.sqrt(2.0) * kappa * cahn / 6.0
 
 
 def spheroid_volume(a, b):
@@ -112,104 +102,20 @@ def attempt(solve, problem: RetractionProblem, case: str, progress=None) -> tupl
         failure = f"{exc}" or type(exc).__name__
         table, cost = getattr(exc, "table", None), getattr(exc, "cost", None) or {}
     table = table if isinstance(table, pd.DataFrame) else pd.DataFrame()
-    row = {
-        "case": case,
-        "completed": float(not failure),
-        "failure": failure,
-        "t_end": problem.t_end,
-        "t_reached": float(table["t"].max()) if "t" in table and len(table) else math.nan,
-        "steps": int(cost.get("steps", 0)),
-        "rejected_steps": int(cost.get("rejected_steps", 0)),
-        "newton_iterations": int(cost.get("newton_iterations", 0)),
-        "dofs": int(cost.get("dofs", 0)),
-        "wall_seconds": time.perf_counter() - start,
-    }
-    return table, row
+    return table, case_row(case, problem.t_end, table, cost, failure, start)
 
 
-def _text(value) -> str:
-    return value if isinstance(value, str) else ""  # an empty cell reads back as NaN
-
-
-class HardDrop(Scene):
+class HardDrop(CaseRuns):
     """A drop scene whose runs are stored as tables ``series_<key>`` plus one table ``cases``."""
 
-    max_level = 0
     problem_kind = "retraction"
+    band_geometry = GEOMETRY
 
     def problems(self, settings) -> list[tuple[str, RetractionProblem]]:
         raise NotImplementedError
 
-    def run(self, level, settings, progress=None, workdir=None):
-        self.check_level(level)
-        solve = load(settings["solver"])
-        cost, rows, tables = Cost(), [], {}
-        with Timer(cost):
-            for key, problem in self.problems(settings):
-                table, row = attempt(solve, problem, key, progress)
-                rows.append(row)
-                if len(table):
-                    tables[f"series_{key}"] = table
-                cost.dofs += row["dofs"]
-                cost.steps += row["steps"]
-                cost.newton_iterations += row["newton_iterations"]
-        tables["cases"] = pd.DataFrame(rows)
-        first = tables.get(f"series_{rows[0]['case']}", pd.DataFrame({"t": [0.0]}))
-        return Run(self.name, level, settings, first, cost, tables=tables)
-
-    # --- judged in every scene -----------------------------------------------------------------
-    @staticmethod
-    def series(run, key) -> pd.DataFrame:
-        return run.tables.get(f"series_{key}", pd.DataFrame())
-
-    @staticmethod
-    def case(run, key) -> dict:
-        cases = run.tables["cases"]
-        return cases[cases["case"] == key].iloc[0].to_dict()
-
-    def completes(self, check, run, keys, clean_failure_ok=False):
-        """Every run reached t_end, or (``clean_failure_ok``) stopped naming step, time and reason."""
-        ok, notes = True, []
-        for key in keys:
-            c = self.case(run, key)
-            failure = _text(c["failure"])
-            if c["completed"] == 1.0:
-                notes.append(f"{key}: reached t = {c['t_reached']:g} ({c['steps']} steps)")
-                continue
-            clean = bool(CLEAN_FAILURE.search(failure))
-            ok = ok and clean_failure_ok and clean
-            notes.append(f"{key}: {'stopped cleanly' if clean else 'stopped'}: {failure[:240]}")
-        return self.verdict(check, float(ok), 1.0, 0.0, ok, "; ".join(notes))
-
-    def phi_band(self, check, run, keys, cahn):
-        """|phi| <= 1 + 2 delta over every recorded time of every run (module docstring)."""
-        delta = gibbs_thomson_shift(cahn)
-        lo, hi = math.inf, -math.inf
-        for key in keys:
-            s = self.series(run, key)
-            if not {"phi_min", "phi_max"} <= set(s.columns) or not len(s):
-                return self.verdict(
-                    check, math.nan, 0.0, BAND_FACTOR * delta, False, f"{key}: no phi_min/max"
-                )
-            lo, hi = min(lo, float(s.phi_min.min())), max(hi, float(s.phi_max.max()))
-        excess = max(-1.0 - lo, hi - 1.0)
-        ok = excess <= BAND_FACTOR * delta
-        detail = (
-            f"phi in [{lo:.5f}, {hi:.5f}]; band |phi| <= 1 + 2 delta, delta = sqrt(2) eps/(3 R) = {delta:.4g}"
-        )
-        return self.verdict(check, excess, 0.0, BAND_FACTOR * delta, ok, detail)
-
-    def finite(self, check, run, keys):
-        """Every recorded number finite and the solver's flag ``finite`` (all unknowns) set."""
-        bad = []
-        for key in keys:
-            s = self.series(run, key)
-            values = s.select_dtypes("number").to_numpy(float)
-            if not len(s) or not np.all(np.isfinite(values)) or ("finite" in s and (s.finite != 1.0).any()):
-                bad.append(key)
-        ok = not bad
-        detail = "every recorded value finite" if ok else f"non-finite or nothing recorded: {', '.join(bad)}"
-        return self.verdict(check, float(ok), 1.0, 0.0, ok, detail)
+    def attempt_case(self, settings, key, problem, progress):
+        return attempt(load(settings["solver"]), problem, key, progress)
 
     def volume(self, check, run, key):
         """|V(t_last)/V(0) - 1| of the spheroid through the axis crossings (module docstring)."""

@@ -76,7 +76,6 @@ steps), hard-elastocapillary 40 s [61 s] (two runs, 32 and 20 steps).
 from __future__ import annotations
 
 import math
-import re
 import time
 
 import numpy as np
@@ -84,21 +83,17 @@ import pandas as pd
 
 from lcverify import model as m
 from lcverify.protocol import NematicDropProblem
-from lcverify.runs import Cost, Run, Timer
-from lcverify.scenes.base import Scene, Setting
-from lcverify.scenes.hard_drops import gibbs_thomson_shift
+from lcverify.scenes.base import Setting
+from lcverify.scenes.hard_common import VOLUME_TOL, CaseRuns, case_row, gibbs_thomson_shift
 from lcverify.scenes.seed_cases import CORE_COLUMNS, DT_MAX, mobility_si, preset_name
 from reference_solver.skfem import nematic_drop, reduced
 from reference_solver.skfem.stepper import StepFailure
 
 EIG_RANGE = (-1.0 / 3.0, 2.0 / 3.0)
-BAND_FACTOR = 2.0
-VOLUME_TOL = 0.01
 SPURIOUS_BOUND = 0.1  # x q_e
 SPURIOUS_RATIO = 5.0
 BASE_L_EC = 0.01  # the appendix l_ec*
 FINE_EXTENT = 1.5
-CLEAN_FAILURE = re.compile(r"step \d+ at t = [-+0-9.eE]+: \S")
 GEOMETRY = "planar"
 
 
@@ -154,24 +149,7 @@ def attempt(problem: NematicDropProblem, case: str, progress=None) -> tuple[pd.D
         table = getattr(exc, "table", pd.DataFrame())
     # the core positions are nan while there is no core (observables are finite numbers)
     table = table.drop(columns=[c for c in CORE_COLUMNS if c in table])
-    row = {
-        "case": case,
-        "completed": float(not failure),
-        "failure": failure,
-        "t_end": problem.t_end,
-        "t_reached": float(table["t"].max()) if len(table) else math.nan,
-        "steps": int(cost.get("steps", max(len(table) - 1, 0))),
-        "rejected_steps": int(cost.get("rejected_steps", 0)),
-        "newton_iterations": int(cost.get("newton_iterations", 0)),
-        "dofs": int(cost.get("dofs", 0)),
-        "linear_solver": str(cost.get("linear_solver", "")),
-        "wall_seconds": time.perf_counter() - start,
-    }
-    return table, row
-
-
-def _text(value) -> str:
-    return value if isinstance(value, str) else ""  # an empty cell reads back as nan
+    return table, case_row(case, problem.t_end, table, cost, failure, start)
 
 
 #: the measured reason the eigenvalue checks fail at the default settings (see ``known_failures``)
@@ -185,10 +163,11 @@ EIGENVALUES_OUT_OF_RANGE = (
 )
 
 
-class HardNematicDrop(Scene):
+class HardNematicDrop(CaseRuns):
     """A nematic-drop scene whose runs are stored as tables ``series_<case>`` plus ``cases``."""
 
-    max_level = 0
+    band_geometry = GEOMETRY
+    clean_stop_accepted = True
     settings = {
         "cahn": Setting(0.1, "eps / R", low=0.05, high=0.2),
         "cells_per_eps": Setting(1.0, "fine-mesh cells per eps", low=1.0, high=4.0),
@@ -233,58 +212,8 @@ class HardNematicDrop(Scene):
             threshold=threshold,
         )
 
-    def run(self, level, settings, progress=None, workdir=None):
-        self.check_level(level)
-        cost, rows, tables = Cost(), [], {}
-        with Timer(cost):
-            for key, problem in self.problems(settings):
-                table, row = attempt(problem, key, progress)
-                rows.append(row)
-                if len(table):
-                    tables[f"series_{key}"] = table
-                cost.dofs += row["dofs"]
-                cost.steps += row["steps"]
-                cost.newton_iterations += row["newton_iterations"]
-                cost.linear_solver = row["linear_solver"]
-        tables["cases"] = pd.DataFrame(rows)
-        first = tables.get(f"series_{rows[0]['case']}", pd.DataFrame({"t": [0.0]}))
-        return Run(self.name, level, settings, first, cost, tables=tables)
-
-    # --- judged in every scene -------------------------------------------------------------------
-    @staticmethod
-    def series(run, key) -> pd.DataFrame:
-        return run.tables.get(f"series_{key}", pd.DataFrame())
-
-    @staticmethod
-    def case(run, key) -> dict:
-        cases = run.tables["cases"]
-        return cases[cases["case"] == key].iloc[0].to_dict()
-
-    def completes(self, check, run, keys):
-        """Every run reached t_end, or stopped with a message naming the step, time and reason."""
-        ok, notes = True, []
-        for key in keys:
-            c = self.case(run, key)
-            failure = _text(c["failure"])
-            if c["completed"] == 1.0:
-                notes.append(f"{key}: reached t = {c['t_reached']:g} ({c['steps']} steps)")
-                continue
-            clean = bool(CLEAN_FAILURE.search(failure))
-            ok = ok and clean
-            notes.append(f"{key}: {'stopped cleanly' if clean else 'stopped'}: {failure[:300]}")
-        return self.verdict(check, float(ok), 1.0, 0.0, ok, "; ".join(notes))
-
-    def finite(self, check, run, keys):
-        """Every recorded number finite and every unknown of every step finite (``finite``)."""
-        bad = []
-        for key in keys:
-            s = self.series(run, key)
-            values = s.select_dtypes("number").to_numpy(float)
-            if not len(s) or not np.all(np.isfinite(values)) or (s["finite"] != 1.0).any():
-                bad.append(key)
-        ok = not bad
-        detail = "every step of " + ", ".join(keys) if ok else f"not finite in {', '.join(bad)}"
-        return self.verdict(check, float(ok), 1.0, 0.0, ok, detail)
+    def attempt_case(self, settings, key, problem, progress):
+        return attempt(problem, key, progress)
 
     def eigenvalues(self, check, run, key):
         """The eigenvalues of Q in [-1/3, 2/3] at every node and step (module docstring); the value
@@ -304,21 +233,6 @@ class HardNematicDrop(Scene):
         excess = max(EIG_RANGE[0] - lo, hi - EIG_RANGE[1])  # <= 0 inside the range
         return self.verdict(check, excess, 0.0, 0.0, excess <= 0.0, detail)
 
-    def phi_band(self, check, run, keys, cahn):
-        """|phi| <= 1 + 2 delta over every step of every run (module docstring)."""
-        delta = gibbs_thomson_shift(cahn, "planar")
-        keys = [k for k in keys if len(self.series(run, k))]
-        if not keys:
-            return self.verdict(check, math.nan, 0.0, BAND_FACTOR * delta, False, "no steps recorded")
-        lo = min(float(self.series(run, k).phi_min.min()) for k in keys)
-        hi = max(float(self.series(run, k).phi_max.max()) for k in keys)
-        excess = max(-1.0 - lo, hi - 1.0)
-        ok = excess <= BAND_FACTOR * delta
-        detail = (
-            f"phi in [{lo:.5f}, {hi:.5f}] ({', '.join(keys)}); band |phi| <= 1 + 2 delta, "
-            f"delta = sqrt(2) eps / (6 R) = {delta:.4g}"
-        )
-        return self.verdict(check, excess, 0.0, BAND_FACTOR * delta, ok, detail)
 
 
 class StrongAnchoring(HardNematicDrop):
