@@ -178,7 +178,7 @@ def test_retraction_problem_matches_the_nematic_one():
     assert rp.reynolds == pytest.approx(0.1) and rp.cahn == pytest.approx(0.1)
 
 
-def _fake_run(scene, D, D_nn, e, e_nn, cores=1):
+def _fake_run(scene, D, D_nn, e, e_nn, cores=1, winding=0.5):
     t = np.linspace(0.0, 40.0, len(D))
     obs = pd.DataFrame(
         {
@@ -192,7 +192,9 @@ def _fake_run(scene, D, D_nn, e, e_nn, cores=1):
             "cores": cores,
         }
     )
-    where = pd.DataFrame({"t": t, "cores": cores, "core_x0": 0.0, "core_x1": 0.9, "d_s": 0.1})
+    where = pd.DataFrame(
+        {"t": t, "cores": cores, "core_x0": 0.0, "core_x1": 0.9, "d_s": 0.1, "core_winding": winding}
+    )
     return Run(scene.name, 0, {"decay_rate_NN": 0.5, "mobility_si": 1e-12}, obs, tables={"cores": where})
 
 
@@ -208,8 +210,16 @@ def test_checks_can_pass_and_fail():
     verdicts = {v.check: v.passed for v in fast.checks(run)}
     assert not verdicts["Fig. 9: D(t) faster than the N/N baseline"]
     assert not verdicts["Fig. 3: steady drop elongated along x"]
+    assert not verdicts["Fig. 3: the core is a -0.5 disclination"]  # Case 4's are -1/2
+    # a core of the wrong sign fails Case 1's winding check, and only that
+    verdicts = {
+        v.check: v.passed for v in slow.checks(_fake_run(slow, steady / 2, D_nn, steady, 2 * D_nn, 1, -0.5))
+    }
+    assert [k for k, ok in verdicts.items() if not ok] == ["Fig. 3: the core is a +0.5 disclination"]
     # a drop that keeps relaxing like the N/N one is neither elongated nor steady
-    verdicts = {v.check: v.passed for v in slow.checks(_fake_run(slow, D_nn, D_nn, 2 * D_nn, 2 * D_nn, 0))}
+    verdicts = {
+        v.check: v.passed for v in slow.checks(_fake_run(slow, D_nn, D_nn, 2 * D_nn, 2 * D_nn, 0, math.nan))
+    }
     assert not any(verdicts[k] for k in verdicts if k.startswith("Fig."))
 
 
@@ -227,3 +237,30 @@ def test_seed_case_default_level(case):
     scene = scenes.get(f"seed-case-{case}")
     verdicts = scene.checks(scene.run(0, scene.resolve()))
     assert all(v.passed for v in verdicts), [v for v in verdicts if not v.passed]
+
+
+def _director_field(ds, center, k, geometry):
+    """Q of a uniaxial field whose in-plane director angle is k * atan2 + pi/4 around ``center``
+    (the pi/4 puts the director along or across x0 = 0 on that line, so that a disclination
+    centred there is mirror symmetric, as the solver's symmetry condition requires)."""
+    b = ds.S.bases["q0"]
+    X, Y = b.doflocs
+    theta = k * np.arctan2(Y - center[1], X - center[0]) + 0.25 * np.pi
+    e = (np.cos(theta), np.sin(theta), 0.0 * theta)
+    return nd.uniaxial_components(e, 0.5, geometry)
+
+
+@pytest.mark.parametrize("case", [1, 5])
+@pytest.mark.parametrize("k", [0.5, -0.5])
+@pytest.mark.parametrize("center", [(0.4, 0.6), (0.0, 0.6)])
+def test_winding_number_of_a_half_integer_disclination(case, k, center):
+    """+-1/2 around a synthetic disclination, off and on the symmetry axis x0 = 0 (where the loop
+    is completed by the mirror image), planar and axisymmetric; 0 around a point away from it."""
+    ds = nd.DropSolver(_coarse(case=case))
+    x = ds.initial_state()
+    parts = ds.S.split(x)
+    for c, values in zip(("q0", "q1", "q2"), _director_field(ds, center, k, ds.geo)):
+        parts[c][:] = values
+    x = ds.S.join(parts)
+    assert ds.winding(x, center, 0.15) == pytest.approx(k, abs=1e-6)
+    assert ds.winding(x, (center[0] + 0.4, center[1] + 0.4), 0.15) == pytest.approx(0.0, abs=1e-6)

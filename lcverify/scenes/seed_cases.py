@@ -103,7 +103,17 @@ VOLUME_TOL = 0.01
 FIG9_TIME = 10.0
 #: the largest time step of the nematic run and of the N/N run (as drop.DropOptions), in eta_i R / sigma
 DT_MAX, NN_DT_MAX = 2.0, 0.25
-CORE_COLUMNS = ("cores", "core_x0", "core_x1", "core_q", "d_s", "core2_x0", "core2_x1", "d_s2")
+CORE_COLUMNS = (
+    "cores",
+    "core_x0",
+    "core_x1",
+    "core_q",
+    "d_s",
+    "core_winding",
+    "core2_x0",
+    "core2_x1",
+    "d_s2",
+)
 
 PLANAR, AXI, NEM, ISO, P, H = "planar", "axisymmetric", "nematic", "isotropic", m.PLANAR, m.HOMEOTROPIC
 #: (geometry, drop, anchoring, initial alignment, steady shape, speed against N/N, defects)
@@ -119,6 +129,15 @@ CASES = {
 }
 
 AXIS_NAMES = {"planar": ("x", "y"), "axisymmetric": ("r", "z")}
+
+#: the winding number of the defects of Fig. 3 (in the meridional plane for the ring of Case 8),
+#: from the topology: a drop with either anchoring carries winding +1 on its surface, so a
+#: nematic drop holds two +1/2 inside (Cases 1, 3) and a uniform host around an isotropic drop
+#: two -1/2 outside (Cases 2, 4; the Saturn ring's cross-section, Case 8). Cases 5-7 (boojums on
+#: the surface, the small central ring) are reported, not judged: a loop around a surface defect
+#: leaves the nematic.
+WINDING = {1: 0.5, 2: -0.5, 3: 0.5, 4: -0.5, 8: -0.5}
+WINDING_TOL = 0.1
 
 
 def preset_name(geometry: str) -> str:
@@ -215,8 +234,10 @@ class SeedCase(Scene):
             names.append("Fig. 3: the elongation is steady at t_end")
         if self.speed:
             names.append(f"Fig. 9: D(t) {self.speed} than the N/N baseline")
-        names += ["Fig. 3: a defect core at t_end", "drop volume loss"]
-        return names
+        names.append("Fig. 3: a defect core at t_end")
+        if self.case in WINDING:
+            names.append(f"Fig. 3: the core is a {WINDING[self.case]:+g} disclination")
+        return names + ["drop volume loss"]
 
     # --- the problem ---------------------------------------------------------------------------
     def cahn_for(self, level, settings) -> float:
@@ -398,6 +419,7 @@ class SeedCase(Scene):
         cores = run.tables.get("cores")
         where = cores.iloc[-1] if cores is not None and len(cores) else {}
         x0, x1, d_s = (float(where.get(k, math.nan)) for k in ("core_x0", "core_x1", "d_s"))
+        k = float(where.get("core_winding", math.nan))
         out.append(
             self.verdict(
                 "Fig. 3: a defect core at t_end",
@@ -406,9 +428,22 @@ class SeedCase(Scene):
                 0,
                 n >= 1,
                 f"{n} core(s) in the quarter at t = {t_end:g} (paper: {self.defects}); nearest the "
-                f"interface at ({x0:.3g}, {x1:.3g}), d_s = {d_s:.3g} R",
+                f"interface at ({x0:.3g}, {x1:.3g}), d_s = {d_s:.3g} R, winding number {k:.3g}",
             )
         )
+        if self.case in WINDING:
+            want = WINDING[self.case]
+            out.append(
+                self.verdict(
+                    f"Fig. 3: the core is a {want:+g} disclination",
+                    k,
+                    want,
+                    WINDING_TOL,
+                    abs(k - want) <= WINDING_TOL,
+                    f"winding number of the director around the core nearest phi = 0 at t = {t_end:g} "
+                    f"(paper: {self.defects})",
+                )
+            )
         loss = abs(float(last.volume) / float(obs.volume.iloc[0]) - 1.0)
         out.append(
             self.verdict(

@@ -74,7 +74,9 @@ the fine square, restricted to the nematic phase (phi < ``CORE_PHASE``, nematic 
 Figs. 1 and 10), located at its minimum of q. Reported: their number in the quarter (a core on
 a symmetry line counts once), the nearest one to the interface (core_x0, core_x1, its minimum
 core_q) and d_s, its distance to the phi = 0 contour (sampled on the same grid, linearly
-interpolated along grid lines); the next nearest (core2_x0, core2_x1, d_s2).
+interpolated along grid lines); the next nearest (core2_x0, core2_x1, d_s2); and the winding
+number of the director around the nearest core (core_winding, :meth:`DropSolver.winding`, on a
+circle of radius max(h, d_s / 2)).
 """
 
 from __future__ import annotations
@@ -100,6 +102,8 @@ from reference_solver.skfem.stepper import StepFailure, integrate
 CORE_PHASE = -0.5
 #: a defect core: scalar order q <= this (the paper's q <= 0.5, Figs. 1 and 10)
 CORE_Q = 0.5
+#: points on the loop of the winding number
+WINDING_POINTS = 96
 DRAWN = ("planar", "axisymmetric")
 
 
@@ -309,7 +313,7 @@ class DropSolver:
     def cores(self, x) -> dict:
         """Defect cores (module docstring): their count; the one nearest the interface (core_*,
         d_s) and the next one (core2_*, d_s2; nan when there is none)."""
-        keys = ("core_x0", "core_x1", "core_q", "d_s", "core2_x0", "core2_x1", "d_s2")
+        keys = ("core_x0", "core_x1", "core_q", "d_s", "core_winding", "core2_x0", "core2_x1", "d_s2")
         out = {"cores": 0, **dict.fromkeys(keys, math.nan)}
         if not self.nematic:
             return out
@@ -351,10 +355,38 @@ class DropSolver:
         found.sort(key=lambda f: f[0])
         (d, (x0, x1), qmin) = found[0]
         out.update(cores=int(count), core_x0=x0, core_x1=x1, core_q=qmin, d_s=d)
+        out["core_winding"] = self.winding(x, (x0, x1), self.winding_radius(d))
         if len(found) > 1:
             (d, (x0, x1), _) = found[1]
             out.update(core2_x0=x0, core2_x1=x1, d_s2=d)
         return out
+
+    def winding_radius(self, d_s: float) -> float:
+        """The loop of :meth:`winding`: half the core's distance to phi = 0 (so that it stays in
+        the nematic), but at least one mesh cell h (so that it leaves the core)."""
+        h = self.p.cahn() / self.p.cells_per_eps
+        return max(h, 0.5 * d_s) if math.isfinite(d_s) else h
+
+    def winding(self, x, center, radius: float, points: int = WINDING_POINTS) -> float:
+        r"""Winding number of the director in the (x0, x1) plane on the circle of ``radius``
+        about ``center``: k = (1 / 2 pi) sum of the steps of theta = atan2(2 Q_01, Q_00 - Q_11) / 2,
+        each taken modulo pi into [-pi/2, pi/2) (the director is headless). Points beyond the
+        symmetry lines x0 = 0 or x1 = 0 are read at their mirror image, where Q_01 changes sign
+        (Q_xy, or Q_rz through the axis). +-1/2 for a half-integer disclination (a cross-section
+        of a ring, in the axisymmetric meridional plane)."""
+        angle = 2.0 * math.pi * np.arange(points) / points
+        px, py = center[0] + radius * np.cos(angle), center[1] + radius * np.sin(angle)
+        flip = (px < 0) ^ (py < 0)
+        pts = np.vstack([np.abs(px), np.abs(py)])
+        parts = self.S.split(x)
+        q = [self.S.bases[f"q{k}"].probes(pts) @ parts[f"q{k}"] for k in range(3)]
+        zero = (0.0 * q[0],) * 3
+        Q = reduced.tensor(q, zero, zero, self.geo, pts[0] + 1e-12)[0]
+        q01 = np.where(flip, -Q[0][1], Q[0][1])
+        theta = 0.5 * np.arctan2(2.0 * q01, Q[0][0] - Q[1][1])
+        step = np.diff(np.append(theta, theta[0]))
+        step = (step + 0.5 * math.pi) % math.pi - 0.5 * math.pi
+        return float(step.sum() / (2.0 * math.pi))
 
     def observe(self, t, x) -> dict:
         a, b = self.axes(x)
