@@ -63,10 +63,19 @@ def scene_status(scene, verdicts) -> str:
     return f"PASS ({known} known failure{'s' if known > 1 else ''})" if known else "PASS"
 
 
+def _fresh(stored: Path) -> None:
+    """Remove a scene's checkpoints: the report runs every scene from its start, so that a state
+    saved by an older version of the code is never resumed (checkpoints name the problem, not
+    the code)."""
+    for old in Path(stored).glob("checkpoint-*.npz"):
+        old.unlink()
+
+
 def _run_and_store(name: str, level: int | None, stored: str) -> str:
     """Worker: run one scene at its report settings and write the Run (a separate process)."""
     scene = scenes.get(name)
     lvl = scene.check_level(scene.default_level if level is None else level)
+    _fresh(stored)
     run = scene.run(lvl, scene.resolve(scene.report_settings), workdir=stored)
     run.write(stored)
     return name
@@ -127,6 +136,7 @@ def write_report(
             run = read_run(stored)
             lvl = run.level
         else:
+            _fresh(stored)
             run = scene.run(lvl, scene.resolve(scene.report_settings), progress=progress, workdir=str(stored))
             run.write(stored)
         verdicts = scene.checks(run)
