@@ -1,7 +1,9 @@
 """Cost of the CHNS building blocks at three sizes: assembly, factorisation, one Newton step.
 
 Run: ``make benchmark`` (pytest-benchmark; not part of the default tests). The growth
-exponents come from comparing the three sizes in one run.
+exponents come from comparing the three sizes in one run. ``linalg`` keeps PARDISO's analysis
+of a pattern, so after the warm-up round the factorisation benchmark times the numerical
+factorisation alone (what a Newton iteration pays); `factorisation_growth.py` prints both.
 """
 
 import numpy as np
