@@ -145,6 +145,7 @@ class DefectAnnihilation(Scene):
                 table, c = solve(self._problem(settings, cpc, rtol), progress=progress)
                 cost.dofs += int(c["dofs"])
                 cost.steps += int(c["steps"])
+                cost.newton_iterations += int(c.get("newton_iterations", 0))
                 runs[(ladder, cpc, rtol)] = table
                 a = approach(table, settings["d0"])
                 summary.append(

@@ -37,7 +37,7 @@ from lcverify.protocol import DefectProblem
 from reference_solver.skfem import reduced
 from reference_solver.skfem.full_model import DYNAMIC, FullModel
 from reference_solver.skfem.probes import zero_crossings
-from reference_solver.skfem.stepper import integrate
+from reference_solver.skfem.stepper import StepStats, integrate
 
 PLANAR = reduced.PLANAR
 
@@ -163,8 +163,9 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
         stem, ext = os.path.splitext(checkpoint)
         checkpoint = f"{stem}-{hashlib.sha1(repr(p).encode()).hexdigest()[:12]}{ext or '.npz'}"
     error = np.concatenate([np.arange(*S.offsets[f"q{k}"]) for k in range(3)])
+    stats = StepStats()  # filled in place: its counters survive the stop at annihilation
     try:
-        stats = integrate(
+        integrate(
             system,
             x0,
             fixed,
@@ -181,10 +182,10 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
             history_fields=tuple(f for f in DYNAMIC if f in S.names),
             checkpoint=checkpoint,
             payload=payload,
+            stats=stats,
         )
-        steps = stats.accepted
     except _Annihilated:
-        steps = len(rows)
+        pass
     table = pd.DataFrame(rows)
     t_end = track["end"]
     place = float("nan")
@@ -198,7 +199,9 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
         place = float((last.x_minus + last.x_plus) / 2)
     cost = {
         "dofs": S.N,
-        "steps": steps,
+        "steps": stats.accepted,
+        "rejected_steps": stats.rejected,
+        "newton_iterations": stats.newton_iterations,
         "wall_seconds": time.perf_counter() - start,
         "annihilation_time": float("nan") if t_end is None else float(t_end),
         "annihilation_place": place,
