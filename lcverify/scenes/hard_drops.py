@@ -65,10 +65,12 @@ from __future__ import annotations
 
 import math
 import time
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
 
+from lcverify import model as m
 from lcverify.protocol import RetractionProblem, load
 from lcverify.scenes.base import Setting
 from lcverify.scenes.hard_common import VOLUME_TOL, CaseRuns, case_row
@@ -87,8 +89,9 @@ def spheroid_volume(a, b):
 
 
 def density(phi, rho_host: float, rho_drop: float):
-    """rho = (1 + phi)/2 rho_i + (1 - phi)/2 rho_n, eq. (17) (phi = 1: host, phi = -1: drop)."""
-    return 0.5 * (1.0 + phi) * rho_host + 0.5 * (1.0 - phi) * rho_drop
+    """rho = (1 + phi)/2 rho_i + (1 - phi)/2 rho_n, eq. (17) (phi = 1: host, phi = -1: drop), from
+    :func:`lcverify.model.density`."""
+    return m.density(phi, SimpleNamespace(rho_i=rho_host, rho_n=rho_drop))
 
 
 def attempt(solve, problem: RetractionProblem, case: str, progress=None) -> tuple[pd.DataFrame, dict]:

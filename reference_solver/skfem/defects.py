@@ -37,7 +37,7 @@ from lcverify.protocol import DefectProblem
 from reference_solver.skfem import reduced
 from reference_solver.skfem.full_model import DYNAMIC, FullModel
 from reference_solver.skfem.probes import zero_crossings
-from reference_solver.skfem.stepper import StepStats, integrate
+from reference_solver.skfem.stepper import StepStats, fingerprinted, integrate
 
 PLANAR = reduced.PLANAR
 
@@ -156,12 +156,7 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
             track["prev"] = tuple(saved["prev"])
         return {"rows": rows, "prev": list(track["prev"])}
 
-    if checkpoint:
-        import hashlib
-        import os
-
-        stem, ext = os.path.splitext(checkpoint)
-        checkpoint = f"{stem}-{hashlib.sha1(repr(p).encode()).hexdigest()[:12]}{ext or '.npz'}"
+    checkpoint = fingerprinted(checkpoint, repr(p))
     error = np.concatenate([np.arange(*S.offsets[f"q{k}"]) for k in range(3)])
     stats = StepStats()  # filled in place: its counters survive the stop at annihilation
     try:

@@ -12,7 +12,6 @@ docs/retraction_theory.md, "Cost and accuracy of the computed rate".
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,7 +25,7 @@ from reference_solver.skfem import kinematics as K
 from reference_solver.skfem import linalg
 from reference_solver.skfem.chns import CHNS
 from reference_solver.skfem.spaces import Spaces
-from reference_solver.skfem.stepper import StepFailure, StepStats, integrate
+from reference_solver.skfem.stepper import StepFailure, StepStats, fingerprinted, integrate
 
 
 def graded_coordinates(h_fine: float, x_fine: float, length: float, growth: float = 1.2) -> np.ndarray:
@@ -190,12 +189,7 @@ def solve_retraction(
     else:
         a = ratio ** (-1.0 / 3.0)
     b = ratio * a
-    if checkpoint:
-        import hashlib
-
-        stem, ext = os.path.splitext(checkpoint)
-        digest = hashlib.sha1((repr(p) + repr(options)).encode()).hexdigest()[:12]
-        checkpoint = f"{stem}-{digest}{ext or '.npz'}"
+    checkpoint = fingerprinted(checkpoint, repr(p) + repr(options))
     mesh = drop_mesh(p, a, b, options)
     S = Spaces(mesh, ("v", "p", "phi", "mu"), intorder=options.intorder)
     c = retraction_coefficients(p)

@@ -96,7 +96,7 @@ from reference_solver.skfem import kinematics as K
 from reference_solver.skfem import linalg, reduced
 from reference_solver.skfem.drop import axis_crossing, ellipse_phi, graded_coordinates
 from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, FullModel
-from reference_solver.skfem.stepper import StepFailure, integrate
+from reference_solver.skfem.stepper import StepFailure, fingerprinted, integrate
 
 #: the nematic phase, for the core search: phi below this (nematic fraction > 3/4)
 CORE_PHASE = -0.5
@@ -433,13 +433,7 @@ def solve(
             rows[:] = saved
         return rows
 
-    if checkpoint:
-        import hashlib
-        import os
-
-        stem, ext = os.path.splitext(checkpoint)
-        digest = hashlib.sha1((repr(p) + f"intorder={intorder}").encode()).hexdigest()[:12]
-        checkpoint = f"{stem}-{digest}{ext or '.npz'}"
+    checkpoint = fingerprinted(checkpoint, repr(p) + f"intorder={intorder}")
     try:
         stats = integrate(
             ds.system,

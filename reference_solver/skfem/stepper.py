@@ -59,6 +59,18 @@ def save_checkpoint(path, t, dt, times, past, stats, payload) -> None:
     os.replace(tmp, path)
 
 
+def fingerprinted(checkpoint: str | None, key: str) -> str | None:
+    """The checkpoint file for one problem: ``checkpoint`` with the first 12 hex digits of
+    sha1(``key``) added to its stem (``key``: the problem and its discretisation), so a
+    checkpoint is only resumed by a run of the same problem; None stays None."""
+    if not checkpoint:
+        return checkpoint
+    import hashlib
+
+    stem, ext = os.path.splitext(checkpoint)
+    return f"{stem}-{hashlib.sha1(key.encode()).hexdigest()[:12]}{ext or '.npz'}"
+
+
 def load_checkpoint(path):
     with np.load(path, allow_pickle=False) as data:
         stats = StepStats(**json.loads(str(data["stats"])))
