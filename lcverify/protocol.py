@@ -158,7 +158,9 @@ class RetractionProblem:
     Quarter domain [0, L]^2 with symmetry on x0 = 0 and x1 = 0 and free-slip walls at L.
     The implementation returns a table with columns t, a, b, D, volume, at the times in
     ``outputs`` (empty: at every time step it takes); the hard-* scenes also read phi_min,
-    phi_max (over the nodes) and finite (1.0 when every unknown is finite, else 0.0).
+    phi_max (over the nodes) and finite (1.0 when every unknown is finite, else 0.0); the
+    retraction scenes judge the energy law from E (= F_m + F_kin, whole domain) and
+    ``dissipation`` (:mod:`lcverify.energy_budget`).
     ``reynolds`` = rho_host sigma R / eta_host^2; ``density_ratio`` = rho_drop / rho_host
     (enters only through the inertia, so only when reynolds > 0). ``dt0``, ``dt_max``: the
     first and the largest time step (eta_host R / sigma); None leaves them to the implementation.
@@ -235,8 +237,8 @@ class DefectProblem:
     """A +1/2 (at x = +d0/2) and a -1/2 (at x = -d0/2) disclination on y = 0 in 2D planar
     geometry, far field along x; Q alone or with backflow. Units: the coherence length
     ell_c = sqrt(L1/|A|) and 1/(Gamma |A|); LdG constants in the paper's ratios B = 6A, C = -6A.
-    The implementation returns a table with columns t, x_minus, y_minus, x_plus, y_plus, d until
-    annihilation, and a cost dict with dofs, steps, wall_seconds, annihilation_time and
+    The implementation returns a table with columns t, x_minus, y_minus, x_plus, y_plus, d (and
+    E, dissipation for the energy law, :mod:`lcverify.energy_budget`) until annihilation, and a cost dict with dofs, steps, wall_seconds, annihilation_time and
     annihilation_place (x of the meeting point).
     """
 
@@ -265,8 +267,9 @@ class EnergyProblem:
     walls (no slip; natural conditions for phi, mu, Q), from smooth non-equilibrium data, by
     implicit Euler with a constant step: ``ch`` (Cahn-Hilliard), ``q`` (the Q gradient flow),
     ``chns`` (Cahn-Hilliard-Navier-Stokes, uniform density), ``q-flow`` (Q with flow, phi = -1).
-    The implementation returns a table per step with t, F (and F_m, F_LdG, F_e, F_a, F_kin),
-    D (and D_CH, D_visc, D_Q) and residual = (F^{n+1} - F^n)/dt + D^{n+1}, and a cost dict.
+    The implementation returns a table per step with t, E = F + F_kin (and F_m, F_LdG, F_e, F_a,
+    their sum F of eq. 29, F_kin), the dissipation rate ``dissipation`` (and diss_CH, diss_visc,
+    diss_Q) and residual = (E^{n+1} - E^n)/dt + dissipation^{n+1}, and a cost dict.
     """
 
     subsystem: str
@@ -295,7 +298,7 @@ class NematicDropProblem:
 
     The implementation returns (table, cost): the table has one row per output time with
     columns t, a, b (phi = 0 on the x0 and x1 axes), D = (b - a)/(b + a), volume, F_m, F_LdG, F_e,
-    F_a, F (eq. 29, whole domain), cores (defect cores in the quarter), core_x0, core_x1, d_s
+    F_a, F (eq. 29, whole domain), E = F + F_kin, dissipation (the rate, :mod:`lcverify.energy_budget`), cores (defect cores in the quarter), core_x0, core_x1, d_s
     (the core nearest the interface and its distance to phi = 0; nan without a core), core2_x0,
     core2_x1, d_s2 (the next one); cost has dofs, steps, wall_seconds, linear_solver.
     """

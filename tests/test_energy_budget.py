@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
+
+from lcverify import energy_budget as budget
 
 from lcverify.protocol import EnergyProblem
 from lcverify.scenes.energy_decay import coefficients
@@ -13,7 +16,7 @@ from reference_solver.skfem import energy
 def _late_residual(subsystem, dt, cells=4):
     table, _ = energy.solve(EnergyProblem(subsystem, coefficients(subsystem), cells, dt, 0.1))
     late = table[table.t > 0.05 + 1e-12]
-    return float(np.abs(late.residual).max() / late.D.max()), float(np.diff(table.F.values).max())
+    return float(np.abs(late.residual).max() / late.dissipation.max()), float(np.diff(table.E.values).max())
 
 
 @pytest.mark.parametrize("subsystem", ["ch", "q"])
@@ -37,3 +40,71 @@ def test_a_coupling_without_its_adjoint_breaks_the_budget(monkeypatch):
 def test_unknown_subsystem_is_refused():
     with pytest.raises(ValueError, match="subsystem"):
         energy.solve(EnergyProblem("nope", coefficients("ch")))
+
+
+# --- the budget of a run's observables (lcverify.energy_budget) ---------------------------------
+def _decaying(n):
+    """E = exp(-t), dissipation = exp(-t): dE/dt + D = 0 exactly."""
+    t = np.linspace(0.0, 1.0, n + 1)
+    return pd.DataFrame({"t": t, "E": np.exp(-t), "dissipation": np.exp(-t)})
+
+
+def test_budget_residual_is_second_order_after_the_first_step():
+    coarse, fine = (budget.relative_residual(_decaying(n), 0.2) for n in (20, 40))
+    assert coarse < 1e-3
+    assert np.log2(coarse / fine) == pytest.approx(2.0, abs=0.05)
+
+
+def test_budget_sees_a_missing_dissipation_and_a_rise():
+    table = _decaying(20)
+    table["dissipation"] *= 0.5  # half of the dissipation unaccounted for
+    assert budget.relative_residual(table, 0.2) == pytest.approx(1.0, rel=0.03)
+    assert budget.energy_increase(table) < 0
+    table.loc[10, "E"] += 0.1
+    assert budget.energy_increase(table) > 0
+
+
+def test_budget_refuses_tables_it_cannot_judge():
+    with pytest.raises(ValueError, match="dissipation"):
+        budget.budget_residual(pd.DataFrame({"t": [0.0, 1.0], "E": [1.0, 0.5]}))
+    with pytest.raises(ValueError, match="increasing"):
+        budget.budget_residual(pd.DataFrame({"t": [0.0, 0.0], "E": [1.0, 0.5], "dissipation": [1, 1]}))
+
+
+# --- the energy law in the reference solver's runs ----------------------------------------------
+def _retraction_residual(rtol=1e-3):
+    from lcverify.protocol import RetractionProblem
+    from reference_solver.skfem.drop import solve_retraction
+
+    p = RetractionProblem("planar", 0.1, 1.0, 0.08, 0.08**2, 0.0, 1.0, (), 4.0, 1.5, rtol)
+    table, _ = solve_retraction(p)
+    return budget.relative_residual(table, 0.2), budget.energy_increase(table)
+
+
+def test_retraction_closes_its_budget_and_the_unbalanced_korteweg_force_breaks_it(monkeypatch):
+    """CHNS drop: E = F_m + F_kin falls and dE/dt + D closes to the time error; with the advection
+    of phi switched off, the capillary force mu grad phi does work that nothing pays for."""
+    closed, rise = _retraction_residual()
+    assert closed < budget.BUDGET_TOL and rise < 0
+    from lcverify.model.terms import Terms
+    from reference_solver.skfem import drop
+
+    only = Terms.only
+    monkeypatch.setattr(drop.Terms, "only", staticmethod(lambda *on: only(*(t for t in on if t != "advect_phi"))))
+    broken, _ = _retraction_residual()
+    assert broken > 5 * budget.BUDGET_TOL, (closed, broken)
+
+
+def test_defect_pair_with_flow_closes_its_budget_only_with_h_in_the_test_space_of_q(monkeypatch):
+    """Backflow pair, Dirichlet Q on the walls: with H zero there (full_model.H_WITH_Q) the budget
+    closes; with H left free there, about a tenth of the dissipation goes unaccounted."""
+    from lcverify.protocol import DefectProblem
+    from reference_solver.skfem import defects
+
+    p = DefectProblem(d0=6.0, domain_half=12.0, cells_per_coherence=1.0, dt_max=0.2, t_end=2.0, backflow=True)
+    table, _ = defects.solve(p)
+    closed = budget.relative_residual(table, 1.0)
+    monkeypatch.setattr(defects, "H_WITH_Q", ())
+    table, _ = defects.solve(p)
+    leaky = budget.relative_residual(table, 1.0)
+    assert closed < budget.BUDGET_TOL < leaky, (closed, leaky)

@@ -23,14 +23,19 @@ Checks, Q alone (``defect-annihilation``):
   r_c = ell_c: within a factor 2 (the arguments of the logarithm are defined only up to O(1)
   factors, so the estimate fixes the magnitude, not the digits);
 * converged in the mesh and in the time step: the annihilation time changes by less than 3 %
-  between 1 and 2 cells per ell_c, and by less than 1 % when the time tolerance is cut tenfold.
+  between 1 and 2 cells per ell_c, and by less than 1 % when the time tolerance is cut tenfold;
+* the energy law of the gradient flow (:mod:`lcverify.energy_budget`, on the finest run):
+  E = F_LdG + F_e never rises, and dE/dt + (1/Gamma) int |d_t Q|^2 closes within 2 % of the
+  dissipation for t > 0.1 t_ann (after the initial layer).
 
 Backflow (``defect-annihilation-backflow``): the momentum balance with the nematic stress (21),
 Re = rho V ell_c / eta small. Checks: annihilation; the +1/2 faster than the -1/2
 (v_plus / v_minus > 1: Toth et al. 2002, Svensek & Zumer, PRE 66, 021712 (2002), Blanc et al.,
 PRL 95, 097802 (2005) report ratios up to about 2); the meeting point shifted from the midpoint
 towards the initial -1/2 position (x_meet < 0); converged in the mesh (annihilation time within
-5 % between 1 and 2 cells per ell_c).
+5 % between 1 and 2 cells per ell_c); the energy law with flow, E = F_LdG + F_e + F_kin and
+dE/dt + Gamma int H:H + int 2 eta D:D within 2 % (the co-rotation and the nematic stress
+exchange energy between order and flow, so this also checks that they are each other's adjoint).
 
 Cost at level 0 (2 cores): about 4 minutes without flow, 10 with backflow.
 """
@@ -42,6 +47,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from lcverify.energy_budget import ENERGY_CHECKS, budget_verdicts
 from lcverify.protocol import DefectProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
@@ -52,6 +58,13 @@ LINEARITY_TOL = 0.03
 RATE_FACTOR = 2.0
 MESH_TOL = {False: 0.03, True: 0.05}
 DT_TOL = 0.01
+#: the energy law is judged after the initial layer, t > BUDGET_FROM t_ann (the analytic
+#: director field with uniform order relaxes its cores within t < 0.1)
+BUDGET_FROM = 0.1
+LAW = {
+    False: "d(F_LdG + F_e)/dt = -(1/Gamma) int |d_t Q|^2",
+    True: "d(F_LdG + F_e + F_kin)/dt = -Gamma int H:H - int 2 eta D:D",
+}
 
 
 def window(table: pd.DataFrame, d0: float) -> pd.DataFrame:
@@ -106,6 +119,7 @@ class DefectAnnihilation(Scene):
                 "+1/2 faster than -1/2 (v_plus / v_minus > 1)",
                 "meeting point shifted towards the -1/2",
                 "annihilation time converged in the mesh",
+                *ENERGY_CHECKS,
             ]
         return [
             "annihilation before t_end",
@@ -115,6 +129,7 @@ class DefectAnnihilation(Scene):
             "rate against the one-constant estimate 8 L1 Gamma / ln(R_s/r_c)",
             "annihilation time converged in the mesh",
             "annihilation time converged in the time step",
+            *ENERGY_CHECKS,
         ]
 
     def _problem(self, settings, cpc, rtol):
@@ -272,6 +287,8 @@ class DefectAnnihilation(Scene):
                 f"{t_ann:.5g} ({fine.cells_per_coherence:g})",
             )
         )
+        law = LAW[self.backflow]
+        out += budget_verdicts(self, run.observables, BUDGET_FROM * t_ann if math.isfinite(t_ann) else 0.0, law)
         if not self.backflow:
             ts = lad[lad.ladder == "time step"].iloc[0]
             same = mesh[mesh.cells_per_coherence == ts.cells_per_coherence].iloc[0]

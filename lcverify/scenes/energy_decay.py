@@ -14,8 +14,8 @@ implicit Euler, dt = 0.02 / 2^k, k = 0..3, to t = 0.2):
   if the two are each other's adjoint, so this checks the coupling's structure (with S
   switched off and tau_n kept, the residual stays at 12-18 % of the dissipation whatever dt).
 
-Checks: F(t^{n+1}) <= F(t^n) at every step of every run; the budget residual
-r = (F^{n+1} - F^n)/dt + D^{n+1}, its maximum over the second half of the run relative to the
+Checks: E(t^{n+1}) <= E(t^n) (E = F + F_kin) at every step of every run; the budget residual
+r = (E^{n+1} - E^n)/dt + D^{n+1}, its maximum over the second half of the run relative to the
 dissipation there, falls at order >= 1 - 0.15 (implicit Euler is first order) on the last pair.
 The first half is left out: the initial layer of the non-equilibrium data is stiff, and there
 the closure converges more slowly (order 0.5-0.9 measured), as expected of implicit Euler on a
@@ -85,15 +85,15 @@ class EnergyDecay(Scene):
                 rows.append(
                     {
                         "dt": dt,
-                        "max_increase": float(np.diff(table.F.values).max()),
-                        "late_residual": float(np.abs(late.residual).max() / late.D.max()),
+                        "max_increase": float(np.diff(table.E.values).max()),
+                        "late_residual": float(np.abs(late.residual).max() / late.dissipation.max()),
                         "closure": float(
-                            abs(table.F.iloc[-1] - table.F.iloc[0] + dt * table.D.iloc[1:].sum())
-                            / (table.F.iloc[0] - table.F.iloc[-1])
+                            abs(table.E.iloc[-1] - table.E.iloc[0] + dt * table.dissipation.iloc[1:].sum())
+                            / (table.E.iloc[0] - table.E.iloc[-1])
                         ),
-                        "F_start": float(table.F.iloc[0]),
-                        "F_end": float(table.F.iloc[-1]),
-                        "max_D_visc_over_D": float((table.D_visc / table.D).max()),
+                        "E_start": float(table.E.iloc[0]),
+                        "E_end": float(table.E.iloc[-1]),
+                        "max_diss_visc_over_D": float((table.diss_visc / table.dissipation).max()),
                         "wall_seconds": float(c["wall_seconds"]),
                     }
                 )
@@ -170,8 +170,8 @@ class EnergyBudgetFull(EnergyDecay):
                         {
                             "gamma": gamma,
                             "dt": dt,
-                            "late_residual": float(np.abs(late.residual).max() / late.D.max()),
-                            "max_increase": float(np.diff(table.F.values).max()),
+                            "late_residual": float(np.abs(late.residual).max() / late.dissipation.max()),
+                            "max_increase": float(np.diff(table.E.values).max()),
                             "wall_seconds": float(info["wall_seconds"]),
                         }
                     )

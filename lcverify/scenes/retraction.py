@@ -9,7 +9,10 @@ eta_host R / sigma.
 
 Measured: a and b from the phi = 0 crossings on the symmetry axes, D(t), the drop volume (for
 the spontaneous shrinkage of Cahn-Hilliard drops). Checks: the decay time from a least-squares
-fit of ln D over t in [0.25 tau, 2 tau] against theory within 3 %, and volume loss below 1 %.
+fit of ln D over t in [0.25 tau, 2 tau] against theory within 3 %, volume loss below 1 %, and
+the energy law (:mod:`lcverify.energy_budget`): E = F_m + F_kin never rises, and
+dE/dt + gamma int|grad mu|^2 + int 2 eta D:D closes within 2 % of the dissipation over the fit
+window (needs the columns E and D; the reference solver writes every energy and rate).
 With ``rungs`` = n the scene runs cahn 2^(n-1) c, ..., c and judges the finest; with three
 rungs it also extrapolates the rate 1/tau to cahn -> 0 (:func:`extrapolate_decay_time`,
 k(eps) = k_0 + c_1 eps + c_2 eps^2) and judges tau_0 = 1/k_0 within 1 %.
@@ -40,6 +43,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from lcverify.energy_budget import ENERGY_CHECKS, budget_verdicts
 from lcverify.protocol import RetractionProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
@@ -110,6 +114,8 @@ def extrapolate_decay_time(eps, tau, orders=RATE_ERROR_ORDERS) -> float:
     return float(1.0 / np.linalg.solve(A, k)[0])
 
 
+#: the energy law of Cahn-Hilliard-Navier-Stokes (E = F_m + F_kin)
+LAW = "d(F_m + F_kin)/dt = -gamma int |grad mu|^2 - int 2 eta D:D"
 EXTRAPOLATED_CHECK = "decay time extrapolated to cahn -> 0 against theory"
 
 
@@ -120,8 +126,8 @@ class Retraction(Scene):
 
     def check_names(self, settings):
         if settings["baseline"] == "paper":
-            return ["D decreases monotonically (N/N baseline)", "drop volume loss"]
-        names = ["decay time of D against small-deformation theory", "drop volume loss"]
+            return ["D decreases monotonically (N/N baseline)", "drop volume loss", *ENERGY_CHECKS]
+        names = ["decay time of D against small-deformation theory", "drop volume loss", *ENERGY_CHECKS]
         if settings["rungs"] > len(RATE_ERROR_ORDERS):
             names.append(EXTRAPOLATED_CHECK)
         return names
@@ -285,6 +291,7 @@ class Retraction(Scene):
                 self.verdict(
                     "drop volume loss", loss, 0.0, VOLUME_TOL, loss <= VOLUME_TOL, "|V(t_end)/V(0) - 1|"
                 ),
+                *budget_verdicts(self, obs, FIT_WINDOW[0] * tau, LAW),
             ]
         lo, hi = FIT_WINDOW
         measured = fit_decay_time(obs.t, obs.D, lo * tau, hi * tau)
@@ -301,6 +308,7 @@ class Retraction(Scene):
             self.verdict(
                 "drop volume loss", loss, 0.0, VOLUME_TOL, loss <= VOLUME_TOL, "|V(t_end)/V(0) - 1|"
             ),
+            *budget_verdicts(self, obs, lo * tau, LAW),
         ]
         if int(run.parameters.get("rungs", 1)) > len(RATE_ERROR_ORDERS):
             out.append(self._extrapolated_verdict(run, tau))

@@ -9,7 +9,8 @@ Gamma = 1, A = -1, B = 6A, C = -6A (the paper's appendix ratios). The -1/2 start
 Q = q_e (n n - I/3): the far field is along x, the line joining them. The configuration is
 mirror symmetric about y = 0, so the upper half {y >= 0} is solved with the symmetry condition
 Q_xy = 0 (and v_y = 0, free slip) on y = 0; the outer walls keep the initial Q (Dirichlet) and,
-with flow, no slip. The mesh is fine (ell_c / cells_per_coherence) in the band the defects
+with flow, no slip (and H = 0 there: the molecular field lives in the test space of Q, which
+makes the discrete energy law hold, :data:`full_model.H_WITH_Q`). The mesh is fine (ell_c / cells_per_coherence) in the band the defects
 travel, |x| < d0/2 + 4, y < 4, and grows geometrically outside.
 
 Cores: on the symmetry line Q_xy = 0, and the in-plane anisotropy Q_xx - Q_yy is positive
@@ -34,8 +35,8 @@ from lcverify import model as m
 from lcverify.model.parameters import equilibrium_order
 from lcverify.model.terms import Terms
 from lcverify.protocol import DefectProblem
-from reference_solver.skfem import reduced
-from reference_solver.skfem.full_model import DYNAMIC, FullModel
+from reference_solver.skfem import energy, reduced
+from reference_solver.skfem.full_model import DYNAMIC, H_WITH_Q, FullModel
 from reference_solver.skfem.probes import zero_crossings
 from reference_solver.skfem.stepper import StepStats, fingerprinted, integrate
 
@@ -147,6 +148,7 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
         track["prev"] = (minus, plus)
         rows.append(
             {"t": t, "x_minus": minus, "y_minus": 0.0, "x_plus": plus, "y_plus": 0.0, "d": plus - minus}
+            | energy.budget(system, x, 2.0)  # the upper half: 2 copies
         )
 
     def payload(saved=None):
@@ -231,7 +233,8 @@ def _fixed_dofs(S, p: DefectProblem) -> np.ndarray:
         if name == "p":
             fixed.append(S.global_dofs(name, [int(np.argmin(np.hypot(b.doflocs[0] - L, b.doflocs[1] - L)))]))
             continue
-        if name in ("q0", "q1", "q2", "v0", "v1"):
+        if name in ("q0", "q1", "q2", "v0", "v1") + H_WITH_Q:
+            # H zero where Q is held (see full_model.H_WITH_Q)
             fixed.append(S.global_dofs(name, b.get_dofs(facets=walls).all()))
         if name in ("q1", "v1", "h1"):
             fixed.append(S.global_dofs(name, b.get_dofs(facets=line).all()))

@@ -22,7 +22,7 @@ from lcverify import model as m
 from lcverify.model.terms import Terms
 from lcverify.protocol import RetractionProblem
 from reference_solver.skfem import kinematics as K
-from reference_solver.skfem import linalg
+from reference_solver.skfem import energy, linalg
 from reference_solver.skfem.chns import CHNS
 from reference_solver.skfem.spaces import Spaces
 from reference_solver.skfem.stepper import StepFailure, StepStats, fingerprinted, integrate
@@ -213,6 +213,7 @@ def solve_retraction(
     rows = []
     bphi = S.bases["phi"]
     stats = StepStats()
+    copies = 4.0 if p.geometry == K.PLANAR else 2.0  # the whole drop: 4 quarters, 2 halves
 
     def record(t, x):
         ph = S.split(x)["phi"]
@@ -232,6 +233,7 @@ def solve_retraction(
                 "phi_min": float(np.min(ph)),
                 "phi_max": float(np.max(ph)),
                 "finite": float(np.all(np.isfinite(x))),
+                **energy.budget(system, x, copies, fields=energy.chns_fields),
             }
         )
         if p.reynolds > 0:

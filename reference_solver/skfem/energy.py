@@ -3,17 +3,19 @@ r"""Free energy (29), kinetic energy and dissipation of a FullModel state, and b
 Energies (quarter-free, whole domain, weight w = 1 or 2 pi r):
 
     F_m = int f_m,  F_LdG = int c f_LdG(Q),  F_e = int c f_e(grad Q),  F_a = int f_a,
-    F_kin = int rho |v|^2 / 2,
+    F = F_m + F_LdG + F_e + F_a (eq. 29),  F_kin = int rho |v|^2 / 2,  E = F + F_kin,
 
 with c the nematic concentration. Dissipation rates the continuous model implies when the
 chemical potential is the full variational one (here: each subsystem where eq. (10) is exact,
 i.e. no nematic phase in mu, or phi fixed):
 
-    D_CH = gamma int |grad mu|^2,   D_visc = int 2 eta(phi) D : D,
-    D_Q = Gamma int H : H = (1/Gamma) int |d_t Q|^2 without flow (d_t Q = Gamma H).
+    diss_CH = gamma int |grad mu|^2,   diss_visc = int 2 eta(phi) D : D,
+    diss_Q = Gamma int H : H = (1/Gamma) int |d_t Q|^2 without flow (d_t Q = Gamma H),
 
-Budget of a step of implicit Euler: r = (F^{n+1} - F^n)/dt + D^{n+1}, which vanishes as
-dt -> 0 (O(dt)); with flow, H is the carried field and D_Q = Gamma int H:H.
+    and their sum ``dissipation`` (D below; D : D is the rate of strain).
+
+Budget of a step of implicit Euler: r = (E^{n+1} - E^n)/dt + D^{n+1}, which vanishes as
+dt -> 0 (O(dt)); with flow, H is the carried field and diss_Q = Gamma int H:H.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from lcverify.model import tensor as T
 from lcverify.model.free_energy import THIRD_AXIS
 from lcverify.model.terms import Terms
 from lcverify.protocol import EnergyProblem
+from reference_solver.skfem import kinematics as K
 from reference_solver.skfem import reduced
 from reference_solver.skfem.chns import StepContext
 from reference_solver.skfem.full_model import DYNAMIC, GROUPS, FullModel
@@ -50,12 +53,13 @@ SUBSYSTEMS = {
 
 
 def state_fields(system, x):
-    """phi, grad phi, v, grad v, Q, grad Q, H at the quadrature points (absent: defaults)."""
+    """phi, grad phi, mu, v, grad v, Q, grad Q, H (carried) or the BDF rate of Q of the system's
+    current step context, at the quadrature points of a :class:`FullModel` (absent: defaults)."""
     S, geo = system.S, system.geo
     U = S.interpolate(x)
     r = S.x[0]
     zero = 0.0 * r
-    out = {}
+    out = {"wdx": system.system.w}
     if "phi" in U:
         out["phi"], out["grad_phi"] = U["phi"][0], [U["phi"][1], U["phi"][2], zero]
         out["mu"], out["grad_mu"] = U["mu"][0], [U["mu"][1], U["mu"][2], zero]
@@ -70,20 +74,36 @@ def state_fields(system, x):
         out["Q"], out["grad_Q"] = reduced.tensor(
             [f[0] for f in comps], [f[1] for f in comps], [f[2] for f in comps], geo, r
         )
-    if "h0" in U:
-        out["H"] = reduced.tensor([U[k][0] for k in GROUPS["H"]], [zero] * 3, [zero] * 3, geo, r)[0]
+        if "h0" in U:
+            out["H"] = reduced.tensor([U[k][0] for k in GROUPS["H"]], [zero] * 3, [zero] * 3, geo, r)[0]
+        else:  # d_t Q = Gamma H without flow: the step's BDF rate (0 outside a step)
+            rates = [system._rate(k, U[k][0]) for k in GROUPS["Q"]]
+            out["rate_Q"] = reduced.tensor(rates, [zero] * 3, [zero] * 3, geo, r)[0]
     return out
 
 
-def energies(system, x) -> dict:
-    c = system.c
-    f = state_fields(system, x)
-    wdx = system.system.w
-    conc = m.nematic_concentration(f["phi"], system.threshold)
+def chns_fields(system, x):
+    """The same fields of a :class:`reference_solver.skfem.chns.CHNS` state (v, phi, mu)."""
+    U, _ = system.state(x)
+    X, geo = system._x, system.geo
+    basis = next(iter(system.S.bases.values()))
+    out = {"wdx": K.weight(geo, X) * basis.dx}
+    out["phi"], out["grad_phi"] = np.asarray(U["phi"]), K.gradient3(U["phi"].grad)
+    out["mu"], out["grad_mu"] = np.asarray(U["mu"]), K.gradient3(U["mu"].grad)
+    v = U["v"]
+    out["v"] = K.vector3(np.asarray(v))
+    out["grad_v"] = K.velocity_gradient(np.asarray(v), v.grad, geo, X)
+    return out
+
+
+def energies_of(f, system) -> dict:
+    """F_m, F_LdG, F_e, F_a, their sum F (eq. 29), F_kin and E = F + F_kin of the fields ``f``."""
+    c, wdx = system.c, f["wdx"]
     out = {"F_m": 0.0, "F_LdG": 0.0, "F_e": 0.0, "F_a": 0.0, "F_kin": 0.0}
     if "mu" in f:
         out["F_m"] = float(np.sum(m.mixing_energy_density(f["phi"], f["grad_phi"], c) * wdx))
     if "Q" in f:
+        conc = m.nematic_concentration(f["phi"], system.threshold)
         out["F_LdG"] = float(np.sum(conc * m.ldg_energy_density(f["Q"], c) * wdx))
         out["F_e"] = float(np.sum(conc * m.elastic_energy_density(f["grad_Q"], c) * wdx))
         a = m.anchoring_energy_density(f["Q"], f["grad_phi"], system.c_anchor, system.anchoring, THIRD_AXIS)
@@ -91,29 +111,46 @@ def energies(system, x) -> dict:
     if "v" in f:
         rho = m.density(f["phi"], system.c_rho)
         out["F_kin"] = float(np.sum(0.5 * rho * T.dot(f["v"], f["v"]) * wdx))
-    out["F"] = sum(out[k] for k in ("F_m", "F_LdG", "F_e", "F_a", "F_kin"))
+    out["F"] = out["F_m"] + out["F_LdG"] + out["F_e"] + out["F_a"]
+    out["E"] = out["F"] + out["F_kin"]
     return out
 
 
-def dissipation(system, x, x_old, dt) -> dict:
-    c = system.c
-    f = state_fields(system, x)
-    wdx = system.system.w
-    out = {"D_CH": 0.0, "D_visc": 0.0, "D_Q": 0.0}
+def dissipation_of(f, system) -> dict:
+    """diss_CH = gamma int |grad mu|^2, diss_visc = int 2 eta D:D, diss_Q = Gamma int H:H (or
+    (1/Gamma) int |d_t Q|^2 without a carried H), and their sum ``dissipation``."""
+    c, wdx = system.c, f["wdx"]
+    out = {"diss_CH": 0.0, "diss_visc": 0.0, "diss_Q": 0.0}
     if "mu" in f:
-        out["D_CH"] = float(np.sum(c.gamma * T.dot(f["grad_mu"], f["grad_mu"]) * wdx))
+        out["diss_CH"] = float(np.sum(c.gamma * T.dot(f["grad_mu"], f["grad_mu"]) * wdx))
     if "v" in f:
         D = m.rate_of_strain(f["grad_v"])
         tau = m.viscous_stress(f["phi"], D, system.c_eta)  # 2 eta(phi) D
-        out["D_visc"] = float(np.sum(T.ddot(tau, D) * wdx))
+        out["diss_visc"] = float(np.sum(T.ddot(tau, D) * wdx))
     if "H" in f:
-        out["D_Q"] = float(np.sum(c.Gamma * T.ddot(f["H"], f["H"]) * wdx))
-    elif "Q" in f:
-        g = state_fields(system, x_old)
-        dQ = T.scale(1.0 / dt, T.sub(f["Q"], g["Q"]))
-        out["D_Q"] = float(np.sum(T.ddot(dQ, dQ) / c.Gamma * wdx))
-    out["D"] = out["D_CH"] + out["D_visc"] + out["D_Q"]
+        out["diss_Q"] = float(np.sum(c.Gamma * T.ddot(f["H"], f["H"]) * wdx))
+    elif "rate_Q" in f:
+        out["diss_Q"] = float(np.sum(T.ddot(f["rate_Q"], f["rate_Q"]) / c.Gamma * wdx))
+    out["dissipation"] = out["diss_CH"] + out["diss_visc"] + out["diss_Q"]
     return out
+
+
+def energies(system, x) -> dict:
+    return energies_of(state_fields(system, x), system)
+
+
+def dissipation(system, x) -> dict:
+    """The dissipation rates of a FullModel state; the rate of Q (without flow) is the BDF rate
+    of ``system.ctx``, so call it with the context of the step that produced ``x``."""
+    return dissipation_of(state_fields(system, x), system)
+
+
+def budget(system, x, copies: float = 1.0, fields=state_fields) -> dict:
+    """Energies and dissipation rates of a state as run observables, times ``copies`` (4 for a
+    planar quarter domain, 2 for an axisymmetric half: the whole drop)."""
+    f = fields(system, x)
+    out = {**energies_of(f, system), **dissipation_of(f, system)}
+    return {k: copies * v for k, v in out.items()}
 
 
 def _mesh(n):
@@ -160,7 +197,7 @@ def solve(p: EnergyProblem, progress=None):
         x = _auxiliary(system, x, fixed)
     # t = 0: the energies, the dissipation rates the state defines (those that need a step,
     # |d_t Q|^2 without H, are 0 there) and no residual yet
-    rows = [{"t": 0.0, **energies(system, x), **dissipation(system, x, x, p.dt), "residual": 0.0}]
+    rows = [{"t": 0.0, **energies(system, x), **dissipation(system, x), "residual": 0.0}]
     steps = int(round(p.t_end / p.dt))
     iterations = 0
     for k in range(steps):
@@ -170,8 +207,8 @@ def solve(p: EnergyProblem, progress=None):
         )
         x_new, rep = newton(system.residual, system.jacobian, x, fixed)
         iterations += rep.iterations
-        e, d = energies(system, x_new), dissipation(system, x_new, x, p.dt)
-        rows.append({"t": (k + 1) * p.dt, **e, **d, "residual": (e["F"] - rows[-1]["F"]) / p.dt + d["D"]})
+        e, d = energies(system, x_new), dissipation(system, x_new)
+        rows.append({"t": (k + 1) * p.dt, **e, **d, "residual": (e["E"] - rows[-1]["E"]) / p.dt + d["dissipation"]})
         x = x_new
         if progress and (k + 1) % 20 == 0:
             progress(f"{p.subsystem} dt {p.dt:g}: step {k + 1}/{steps}, F {e['F']:.6g}")

@@ -49,6 +49,12 @@ AXIS_ZERO = ("v0", "q0", "q1", "h0", "h1")
 #: components that enter the densities by value only (the pressure, the molecular field)
 VALUE_ONLY = ("p", "h0", "h1", "h2")
 GROUPS = {"v": ("v0", "v1"), "Q": ("q0", "q1", "q2"), "H": ("h0", "h1", "h2")}
+#: the carried molecular field is zero wherever Q is Dirichlet: H is the L2 projection of
+#: -dF/dQ onto the test space of Q, so that testing eq. (11) with H gives the discrete energy law
+#: dF/dt = -int H : d_t Q exactly. With H left free on a Dirichlet-Q wall, its nodes there take
+#: the weak form's boundary flux, and 10 % of the dissipation went unaccounted (defect pair with
+#: backflow, docs/energy.md)
+H_WITH_Q = ("h0", "h1", "h2")
 
 
 def components(modules) -> tuple:

@@ -35,7 +35,9 @@ Domain: the quarter [0, L]^2 of the (x, y) plane (planar) or of the meridional (
   8 % of its drop volume by t = 40 (an exploratory run); natural, int phi is conserved up to the
   Newton tolerance and the weakly divergence-free advection. With a nematic host the far field
   Q = q_e (e_y e_y - I/3) (planar; e_z e_z axisymmetric), "oriented in the vertical direction at
-  equilibrium order" (Sec. III). With an isotropic host Q is natural there.
+  equilibrium order" (Sec. III), and H = 0 there (:data:`full_model.H_WITH_Q`: the molecular
+  field in the test space of Q, for the discrete energy law). With an isotropic host Q is
+  natural there.
 * One pressure DOF fixed (at the corner (L, L)).
 
 Initial state: the drop (phi = -1 for a nematic drop, +1 for an isotropic drop in a nematic host)
@@ -63,10 +65,11 @@ quarter in axisymmetric geometry, where the 2 pi r weight gives the half space z
 .. math::
 
     F_m = \int f_m\,dV,\quad F_{LdG} = \int c f_{LdG}\,dV,\quad F_e = \int c f_e\,dV,\quad
-    F_a = \int f_a\,dV,\quad F = F_m + F_{LdG} + F_e + F_a
+    F_a = \int f_a\,dV,\quad F = F_m + F_{LdG} + F_e + F_a,\quad E = F + \int \rho|v|^2/2\,dV
 
 (c the thresholded concentration, as in the equations solved; it differs from (1 - phi)/2 only
-where phi > phi_c - d, i.e. where (1 - phi)/2 < 0.075); and the defect cores.
+where phi > phi_c - d, i.e. where (1 - phi)/2 < 0.075); the dissipation rates diss_CH,
+diss_visc, diss_Q and their sum dissipation (:mod:`energy`: gamma|grad mu|^2, 2 eta D:D, Gamma H:H); and the defect cores.
 
 Defect cores: the scalar order q = sqrt(3/2 Q:Q) on a uniform sampling grid (spacing h / 2) of
 the fine square, restricted to the nematic phase (phi < ``CORE_PHASE``, nematic fraction above
@@ -93,9 +96,9 @@ from lcverify import model as m
 from lcverify.model.terms import Terms
 from lcverify.protocol import NematicDropProblem
 from reference_solver.skfem import kinematics as K
-from reference_solver.skfem import linalg, reduced
+from reference_solver.skfem import energy, linalg, reduced
 from reference_solver.skfem.drop import axis_crossing, ellipse_phi, graded_coordinates
-from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, FullModel
+from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, H_WITH_Q, FullModel
 from reference_solver.skfem.stepper import StepFailure, fingerprinted, integrate
 
 #: the nematic phase, for the core search: phi below this (nematic fraction > 3/4)
@@ -236,6 +239,9 @@ class DropSolver:
                 far = uniaxial_components((0.0, 1.0, 0.0), self.c.q_e, self.geo)
                 for k in range(3):
                     put(f"q{k}", walls, far[k])
+                for name in H_WITH_Q:  # H in the test space of Q (full_model.H_WITH_Q)
+                    if name in S.names:
+                        put(name, walls, 0.0)
         bp = S.bases["p"]
         corner = int(np.argmin((bp.doflocs[0] - L) ** 2 + (bp.doflocs[1] - L) ** 2))
         values[int(S.global_dofs("p", [corner])[0])] = 0.0
@@ -268,29 +274,21 @@ class DropSolver:
             out.update(Q=Q, GQ=GQ, conc=m.nematic_concentration(phi, self.threshold))
         return out
 
+    def copies(self) -> float:
+        """The whole domain over the computed one: 4 quarters (planar), 2 halves (axisymmetric)."""
+        return 4.0 if self.geo == reduced.PLANAR else 2.0
+
     def energies(self, x) -> dict:
-        """F_m, F_LdG, F_e, F_a and F of eq. (29), in L1 R, over the whole domain."""
-        f = self._fields(x)
-        c = self.c
-        wdx = K.weight(self.geo, self.S.x) * self.S.dx * (4.0 if self.geo == reduced.PLANAR else 2.0)
-        out = {"F_m": float(np.sum(m.mixing_energy_density(f["phi"], f["gphi"], c) * wdx))}
-        if self.nematic:
-            out["F_LdG"] = float(np.sum(f["conc"] * m.ldg_energy_density(f["Q"], c) * wdx))
-            out["F_e"] = float(np.sum(f["conc"] * m.elastic_energy_density(f["GQ"], c) * wdx))
-            out["F_a"] = float(
-                np.sum(m.anchoring_energy_density(f["Q"], f["gphi"], c, self.p.anchoring) * wdx)
-            )
-        else:
-            out.update(F_LdG=0.0, F_e=0.0, F_a=0.0)
-        out["F"] = out["F_m"] + out["F_LdG"] + out["F_e"] + out["F_a"]
-        return out
+        """F_m, F_LdG, F_e, F_a, F of eq. (29), F_kin, E = F + F_kin and the dissipation rates
+        diss_CH, diss_visc, diss_Q and their sum dissipation (:mod:`energy`), in L1 R (per eta_i R / sigma), whole domain."""
+        return energy.budget(self.system, x, self.copies())
 
     def drop_size(self, x) -> float:
         """Area (planar) or volume (axisymmetric) of the whole drop: int of its phase fraction."""
         f = self._fields(x)
         frac = 0.5 * (1.0 - self.host_phi * f["phi"])
         w = K.weight(self.geo, self.S.x) * self.S.dx
-        return float(np.sum(frac * w)) * (4.0 if self.geo == reduced.PLANAR else 2.0)
+        return float(np.sum(frac * w)) * self.copies()
 
     def axes(self, x):
         ph = self.S.split(x)["phi"]
