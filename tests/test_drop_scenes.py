@@ -112,6 +112,8 @@ def _stored_ladder_run(scene, errors, rungs):
     t = np.linspace(0, 2.2 * tau, 30)
     obs = pd.DataFrame({"t": t, "D": 0.05 * np.exp(-t / (tau * (1 + errors[-1]))), "volume": 4.18879})
     obs["D_theory"] = 0.05 * np.exp(-t / tau)
+    obs["E"] = 1.0 + 0.1 * obs.D**2  # an energy that the dissipation below drains exactly
+    obs["dissipation"] = 0.2 * obs.D**2 / (tau * (1 + errors[-1]))
     eps = 0.04 * 2.0 ** np.arange(len(errors) - 1, -1, -1)
     ladder = pd.DataFrame(
         {
@@ -131,7 +133,7 @@ def test_three_rungs_add_the_extrapolated_check_and_the_cost_figure(tmp_path):
     from lcverify.report import markdown_table  # noqa: F401  (the report module the section uses)
 
     scene = scenes.get("newtonian-retraction-axi")
-    assert len(scene.check_names(scene.resolve())) == 2
+    assert len(scene.check_names(scene.resolve())) == 4
     names = scene.check_names(scene.resolve({"rungs": "3"}))
     # errors with terms in eps and eps^2 in the rate: the extrapolation removes them
     eps = np.array([0.16, 0.08, 0.04])
@@ -140,7 +142,7 @@ def test_three_rungs_add_the_extrapolated_check_and_the_cost_figure(tmp_path):
     run = _stored_ladder_run(scene, errors, 3)
     verdicts = scene.checks(run)
     assert [v.check for v in verdicts] == names
-    assert verdicts[-1].passed and abs(verdicts[-1].value / scene.theory_time(1.0) - 1) < 1e-9
+    assert all(v.passed for v in verdicts) and abs(verdicts[-1].value / scene.theory_time(1.0) - 1) < 1e-9
     (tmp_path / "figures").mkdir()
     page = scene.report_section(run, tmp_path)
     assert "Speed against error" in page and (tmp_path / "figures" / f"{scene.name}-cost.png").exists()

@@ -52,7 +52,7 @@ def test_the_documented_example_is_accepted_and_passes(tmp_path, capsys):
     assert run.code["name"] == json.loads(blocks["json"])["code"]["name"]
     assert main(["check", run.scene, "--from", str(tmp_path), "--json"]) == 0
     verdicts = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
-    assert len(verdicts) == 2 and all(v["passed"] for v in verdicts)
+    assert len(verdicts) == 4 and all(v["passed"] for v in verdicts)
 
 
 # --- damage: (what, function of the run dir, file named, field named) ---------------------------

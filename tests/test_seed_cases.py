@@ -104,6 +104,8 @@ def test_initial_state_and_boundary_values():
     for k in range(3):
         dofs = ds.S.global_dofs(f"q{k}", ds.S.bases[f"q{k}"].get_dofs(facets=walls).all())
         assert fixed.issuperset(dofs.tolist())
+        h = ds.S.global_dofs(f"h{k}", ds.S.bases[f"h{k}"].get_dofs(facets=walls).all())
+        assert fixed.issuperset(h.tolist()) and np.all(x[h] == 0.0)  # H in the test space of Q
     axis = ds.mesh.facets_satisfying(lambda y: y[0] < 1e-12, True)
     dofs = ds.S.global_dofs("q1", ds.S.bases["q1"].get_dofs(facets=axis).all())
     assert fixed.issuperset(dofs.tolist())  # symmetry: the off-diagonal component is zero
@@ -156,7 +158,8 @@ def test_a_few_steps_run_without_nan(case):
     p = dataclasses.replace(_coarse(case=case), t_end=0.01, dt0=0.005)
     table, cost = nd.solve(p)
     assert len(table) >= 2 and cost["steps"] >= 2
-    assert np.all(np.isfinite(table[["a", "b", "D", "volume", "F", "max_speed"]].values))
+    assert np.all(np.isfinite(table[["a", "b", "D", "volume", "F", "E", "dissipation", "max_speed"]].values))
+    assert table.dissipation.iloc[-1] > 0 and table.E.iloc[-1] < table.E.iloc[0]
     assert table.max_speed.iloc[-1] > 0  # the drop has started to move
     # int phi changes only through the weakly divergence-free advection v.grad phi
     assert table.volume.iloc[-1] == pytest.approx(table.volume.iloc[0], rel=1e-4)

@@ -88,6 +88,7 @@ import numpy as np
 import pandas as pd
 
 from lcverify import model as m
+from lcverify.energy_budget import relative_residual
 from lcverify.protocol import NematicDropProblem, RetractionProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
@@ -340,6 +341,8 @@ class SeedCase(Scene):
             "wall_seconds_NN": float(cb["wall_seconds"]),
             "dofs_nematic": int(c["dofs"]),
             "q_e": float(c.get("q_e", math.nan)),
+            "energy_budget_residual": _budget(table),
+            "energy_budget_residual_NN": _budget(base),
         }
         return Run(self.name, level, params, table, cost, tables={"baseline": base, "cores": cores})
 
@@ -486,9 +489,30 @@ class SeedCase(Scene):
         fig.suptitle(self.name, fontsize=10)
         path = scene_figure(fig, out_dir, self.name)
         step = max(1, len(obs) // 20)
-        return f"## D(t), energies, d_s\n\n![case](figures/{path.name})\n\n" + markdown_table(
-            pd.DataFrame(obs.iloc[::step])
+        res, res_nn = (run.parameters.get(k, math.nan) for k in ("energy_budget_residual", "energy_budget_residual_NN"))
+        budget = (
+            f"## Energy budget\n\nmax |dE/dt + D| / max D over t > {BUDGET_FROM:g} "
+            f"(`lcverify.energy_budget`; E = F + F_kin, D the dissipation rate): {res:.3g} for "
+            f"this case, {res_nn:.3g} for its N/N baseline. Eq. (10) keeps the nematic energy out of "
+            "the chemical potential, so the nematic case has no exact energy law and its residual is "
+            "a model effect (docs/energy.md); the N/N baseline's is the time-step error.\n\n"
         )
+        return (
+            f"## D(t), energies, d_s\n\n![case](figures/{path.name})\n\n"
+            + budget
+            + markdown_table(pd.DataFrame(obs.iloc[::step]))
+        )
+
+
+#: the energy budget is reported after the initial layer (mu and H start at zero)
+BUDGET_FROM = 1.0
+
+
+def _budget(table) -> float:
+    """The relative budget residual of a run table (nan for results without E, dissipation)."""
+    if "E" not in table or "dissipation" not in table:
+        return math.nan
+    return relative_residual(table, BUDGET_FROM)
 
 
 def _shrink(obs) -> str:
