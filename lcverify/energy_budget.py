@@ -1,9 +1,10 @@
 r"""The energy budget of a run's observables, solver-agnostic.
 
 A run that writes, per time step, its total energy E = F + F_kin (F of eq. (29), F_kin the
-kinetic energy) and its dissipation rate D (column ``dissipation``: the sum of gamma int |grad mu|^2, int 2 eta D:D and
-Gamma int H:H) closes its budget when dE/dt + D = 0. Between recorded times t_{n-1} < t_n, with
-the trapezoidal rule for the dissipation (second order on smooth runs, as BDF2 is):
+kinetic energy) and its dissipation rate D (column ``dissipation``: the sum of
+gamma int |grad mu|^2, int 2 eta D:D and Gamma int H:H) closes its budget when dE/dt + D = 0.
+Between recorded times t_{n-1} < t_n, with the trapezoidal rule for the dissipation (second
+order on smooth runs, as BDF2 is):
 
 .. math::
 
@@ -13,8 +14,10 @@ the trapezoidal rule for the dissipation (second order on smooth runs, as BDF2 i
 over a window of the run. The first interval takes the implicit-Euler form
 r_1 = (E_1 - E_0)/(t_1 - t_0) + D_1: the first step of BDF methods is BDF1, and the initial
 data's auxiliary fields (mu, a Stokes velocity) are often not yet solved for at t_0, so D_0 may
-be meaningless. Windows that judge a run start after its initial layer. Where the model guarantees the law (Cahn-Hilliard-Navier-Stokes with
-its variational chemical potential, the Q gradient flow, Q with flow at fixed phi) the residual
+be meaningless. Windows that judge a run start after its initial layer.
+
+Where the model guarantees the law (Cahn-Hilliard-Navier-Stokes with its variational chemical
+potential, the Q gradient flow, Q with flow at fixed phi) the residual
 falls with the time step; eq. (10)'s simplified chemical potential breaks it for the full model
 (see docs/energy.md), and there it is reported, not judged.
 """

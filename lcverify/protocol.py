@@ -232,14 +232,21 @@ class SaturnResult:
     profile: dict  # r, Q_rr, Q_zz, Q_thth along the equator
 
 
+DEFECT_BOUNDARIES = ("dirichlet", "periodic")
+
+
 @dataclass(frozen=True)
 class DefectProblem:
     """A +1/2 (at x = +d0/2) and a -1/2 (at x = -d0/2) disclination on y = 0 in 2D planar
     geometry, far field along x; Q alone or with backflow. Units: the coherence length
     ell_c = sqrt(L1/|A|) and 1/(Gamma |A|); LdG constants in the paper's ratios B = 6A, C = -6A.
+    ``boundary``: "dirichlet" (walls at |x| = L and y = L holding the initial Q, no slip) or
+    "periodic" (the box [-L, L] x [-L, L] periodic in both directions, as lattice codes run it:
+    with the mirror symmetry about y = 0, the line y = L is a mirror line too).
     The implementation returns a table with columns t, x_minus, y_minus, x_plus, y_plus, d (and
-    E, dissipation for the energy law, :mod:`lcverify.energy_budget`) until annihilation, and a cost dict with dofs, steps, wall_seconds, annihilation_time and
-    annihilation_place (x of the meeting point).
+    E, dissipation for the energy law, :mod:`lcverify.energy_budget`) until annihilation, and a
+    cost dict with dofs, steps, wall_seconds, annihilation_time and annihilation_place (x of the
+    meeting point).
     """
 
     d0: float = 10.0
@@ -259,6 +266,8 @@ class DefectProblem:
         resolve("cells_per_coherence", self.cells_per_coherence, 1.0, "the defect cores (size ell_c)")
         if self.d0 < 4.0:
             raise SettingError(f"d0 = {self.d0!r}: the cores (about 2 ell_c each) must start apart, d0 >= 4")
+        if self.boundary not in DEFECT_BOUNDARIES:
+            raise SettingError(f"boundary = {self.boundary!r}: must be one of {DEFECT_BOUNDARIES}")
 
 
 @dataclass(frozen=True)
@@ -298,7 +307,8 @@ class NematicDropProblem:
 
     The implementation returns (table, cost): the table has one row per output time with
     columns t, a, b (phi = 0 on the x0 and x1 axes), D = (b - a)/(b + a), volume, F_m, F_LdG, F_e,
-    F_a, F (eq. 29, whole domain), E = F + F_kin, dissipation (the rate, :mod:`lcverify.energy_budget`), cores (defect cores in the quarter), core_x0, core_x1, d_s
+    F_a, F (eq. 29, whole domain), E = F + F_kin, dissipation (the rate,
+    :mod:`lcverify.energy_budget`), cores (defect cores in the quarter), core_x0, core_x1, d_s
     (the core nearest the interface and its distance to phi = 0; nan without a core), core2_x0,
     core2_x1, d_s2 (the next one); cost has dofs, steps, wall_seconds, linear_solver.
     """

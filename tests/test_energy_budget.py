@@ -7,7 +7,6 @@ import pandas as pd
 import pytest
 
 from lcverify import energy_budget as budget
-
 from lcverify.protocol import EnergyProblem
 from lcverify.scenes.energy_decay import coefficients
 from reference_solver.skfem import energy
@@ -90,7 +89,9 @@ def test_retraction_closes_its_budget_and_the_unbalanced_korteweg_force_breaks_i
     from reference_solver.skfem import drop
 
     only = Terms.only
-    monkeypatch.setattr(drop.Terms, "only", staticmethod(lambda *on: only(*(t for t in on if t != "advect_phi"))))
+    monkeypatch.setattr(
+        drop.Terms, "only", staticmethod(lambda *on: only(*(t for t in on if t != "advect_phi")))
+    )
     broken, _ = _retraction_residual()
     assert broken > 5 * budget.BUDGET_TOL, (closed, broken)
 

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
+from lcverify.model.terms import Terms
 from lcverify.protocol import DefectProblem, SaturnProblem
 from lcverify.scenes import get
 from lcverify.scenes.defect_annihilation import approach
@@ -112,3 +114,40 @@ def test_defect_run_is_deterministic_and_resumes_from_its_checkpoint(tmp_path, m
     resumed, cost = defects.solve(SHORT, checkpoint=str(tmp_path / "pair.npz"))
     assert len(list(tmp_path.glob("pair-*.npz"))) == 1
     np.testing.assert_allclose(resumed.values, ref.values, rtol=1e-8, atol=1e-10)
+
+
+def test_periodic_system_has_the_exact_jacobian_and_ties_the_seam():
+    """The Periodic wrapper of the Q gradient flow on a box periodic in x: its Jacobian is the
+    derivative of its residual (Taylor remainder O(delta^2)), and a slave's row is x_s - x_m."""
+    import skfem
+
+    from reference_solver.skfem.chns import StepContext
+    from reference_solver.skfem.full_model import FullModel
+    from reference_solver.skfem.newton import taylor_test
+    from reference_solver.skfem.periodic import Periodic, periodic_pairs
+
+    mesh = skfem.MeshTri.init_tensor(np.linspace(-2.0, 2.0, 7), np.linspace(0.0, 1.0, 4))
+    c = defects.coefficients(DefectProblem(d0=6.0))
+    system = FullModel(mesh, c, "planar", ("nematic",), Terms.none())
+    S = system.S
+    slaves, masters = periodic_pairs(S, S.names, -2.0, 2.0)
+    assert slaves.size == len(S.names) * 7  # P2: 4 nodes + 3 edge midpoints per side
+    wrapped = Periodic(system, slaves, masters)
+    rng = np.random.default_rng(1)
+    x = wrapped.make_periodic(0.1 * rng.standard_normal(S.N))
+    wrapped.ctx = StepContext(t=0.1, dt=0.1, a0=1.0, history={k: -S.split(x)[k] for k in ("q0", "q1", "q2")})
+    _, _, orders = taylor_test(wrapped.residual, wrapped.jacobian, x, rng.standard_normal(S.N))
+    assert orders[-1] == pytest.approx(2.0, abs=0.1)
+    y = x.copy()
+    y[slaves[0]] += 0.25
+    assert wrapped.residual(y)[slaves[0]] == pytest.approx(0.25)
+
+
+def test_periodic_box_matches_the_walled_one_when_the_walls_are_far():
+    """Walls 2 d0 from the cores: the periodic images and the held walls change the first
+    t = 3 of the approach by less than 1e-3 ell_c."""
+    walled, _ = defects.solve(SHORT)
+    periodic, _ = defects.solve(dataclasses.replace(SHORT, boundary="periodic"))
+    assert len(periodic) > 10 and periodic.t.iloc[-1] == pytest.approx(walled.t.iloc[-1])
+    on_walled_times = np.interp(walled.t, periodic.t, periodic.d)
+    assert np.max(np.abs(walled.d.values - on_walled_times)) < 1e-3

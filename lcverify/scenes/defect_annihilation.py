@@ -48,7 +48,7 @@ import numpy as np
 import pandas as pd
 
 from lcverify.energy_budget import ENERGY_CHECKS, budget_verdicts
-from lcverify.protocol import DefectProblem, load
+from lcverify.protocol import DEFECT_BOUNDARIES, DefectProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
 
@@ -107,7 +107,12 @@ class DefectAnnihilation(Scene):
             "implementation: package.module:callable taking a DefectProblem",
         ),
         "d0": Setting(10.0, "initial separation in ell_c", low=4.0, high=60.0),
-        "boundary": Setting("dirichlet", "outer walls: the initial Q held fixed", choices=("dirichlet",)),
+        "boundary": Setting(
+            "dirichlet",
+            "outer boundary: 'dirichlet' (walls holding the initial Q, no slip) or 'periodic' (the box "
+            "[-L, L]^2 periodic both ways, L = 3 d0, as lattice codes run it)",
+            choices=DEFECT_BOUNDARIES,
+        ),
         "viscosity": Setting(1.0, "eta (backflow): viscous stress 2 eta D", low=1e-3, high=1e3),
         "xi": Setting(0.6, "flow-alignment parameter xi (backflow)", low=0.0, high=2.0),
     }
@@ -288,7 +293,9 @@ class DefectAnnihilation(Scene):
             )
         )
         law = LAW[self.backflow]
-        out += budget_verdicts(self, run.observables, BUDGET_FROM * t_ann if math.isfinite(t_ann) else 0.0, law)
+        out += budget_verdicts(
+            self, run.observables, BUDGET_FROM * t_ann if math.isfinite(t_ann) else 0.0, law
+        )
         if not self.backflow:
             ts = lad[lad.ladder == "time step"].iloc[0]
             same = mesh[mesh.cells_per_coherence == ts.cells_per_coherence].iloc[0]

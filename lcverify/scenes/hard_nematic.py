@@ -234,7 +234,6 @@ class HardNematicDrop(CaseRuns):
         return self.verdict(check, excess, 0.0, 0.0, excess <= 0.0, detail)
 
 
-
 class StrongAnchoring(HardNematicDrop):
     name = "hard-strong-anchoring"
     known_failures = {

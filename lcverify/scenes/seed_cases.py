@@ -489,7 +489,9 @@ class SeedCase(Scene):
         fig.suptitle(self.name, fontsize=10)
         path = scene_figure(fig, out_dir, self.name)
         step = max(1, len(obs) // 20)
-        res, res_nn = (run.parameters.get(k, math.nan) for k in ("energy_budget_residual", "energy_budget_residual_NN"))
+        res, res_nn = (
+            run.parameters.get(k, math.nan) for k in ("energy_budget_residual", "energy_budget_residual_NN")
+        )
         budget = (
             f"## Energy budget\n\nmax |dE/dt + D| / max D over t > {BUDGET_FROM:g} "
             f"(`lcverify.energy_budget`; E = F + F_kin, D the dissipation rate): {res:.3g} for "

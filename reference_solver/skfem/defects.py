@@ -10,8 +10,17 @@ Q = q_e (n n - I/3): the far field is along x, the line joining them. The config
 mirror symmetric about y = 0, so the upper half {y >= 0} is solved with the symmetry condition
 Q_xy = 0 (and v_y = 0, free slip) on y = 0; the outer walls keep the initial Q (Dirichlet) and,
 with flow, no slip (and H = 0 there: the molecular field lives in the test space of Q, which
-makes the discrete energy law hold, :data:`full_model.H_WITH_Q`). The mesh is fine (ell_c / cells_per_coherence) in the band the defects
-travel, |x| < d0/2 + 4, y < 4, and grows geometrically outside.
+makes the discrete energy law hold, :data:`full_model.H_WITH_Q`). The mesh is fine
+(ell_c / cells_per_coherence) in the band the defects travel, |x| < d0/2 + 4, y < 4, and grows
+geometrically outside.
+
+``boundary="periodic"``: the box [-L, L] x [-L, L] periodic both ways, as lattice codes run it.
+With the mirror symmetry about y = 0 and the period 2L in y, the line y = L is a mirror line
+too, so the upper half is solved with Q_xy = v_y = H_xy = 0 on y = 0 and y = L and the sides
+x = -L, x = L identified (:mod:`periodic`; the mesh is symmetric in x, so both sides carry the
+same nodes). The initial director is the free-space pair's: it is even in x, so it is
+continuous across the seam, and its Q_xy on y = L is set to zero; that mismatch relaxes in the
+initial layer, 2.5 d0 from the cores.
 
 Cores: on the symmetry line Q_xy = 0, and the in-plane anisotropy Q_xx - Q_yy is positive
 outside the pair (director along x) and negative between the cores (director along y): each
@@ -37,6 +46,7 @@ from lcverify.model.terms import Terms
 from lcverify.protocol import DefectProblem
 from reference_solver.skfem import energy, reduced
 from reference_solver.skfem.full_model import DYNAMIC, H_WITH_Q, FullModel
+from reference_solver.skfem.periodic import Periodic, periodic_pairs
 from reference_solver.skfem.probes import zero_crossings
 from reference_solver.skfem.stepper import StepStats, fingerprinted, integrate
 
@@ -125,6 +135,12 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     parts.update({"q0": q[0], "q1": q[1], "q2": q[2]})
     x0 = S.join(parts)
     fixed = _fixed_dofs(S, p)
+    stepping = system
+    if p.boundary == "periodic":
+        x0[fixed] = 0.0  # the mirror lines y = 0, L and the pinned pressure
+        slaves, masters = periodic_pairs(S, S.names, -p.domain_half, p.domain_half, skip=fixed)
+        stepping = Periodic(system, slaves, masters)
+        x0 = stepping.make_periodic(x0)  # theta is even in x: equal to round-off already
     if progress:
         progress(f"defect pair d0 = {p.d0:g} ell_c, backflow {p.backflow}: {S.N} DOFs")
 
@@ -163,7 +179,7 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     stats = StepStats()  # filled in place: its counters survive the stop at annihilation
     try:
         integrate(
-            system,
+            stepping,
             x0,
             fixed,
             0.0,
@@ -221,19 +237,29 @@ def _track_bounds(S, x, bounds) -> None:
 
 
 def _fixed_dofs(S, p: DefectProblem) -> np.ndarray:
+    """Dirichlet walls: Q (and H = 0, v = 0) on |x| = L and y = L, the mirror line y = 0, the
+    pressure at the corner (L, L). Periodic: only the mirror lines y = 0 and y = L (Q_xy, v_y,
+    H_xy zero) and the pressure at (0, L), off the seam."""
     mesh = S.mesh
     L = p.domain_half
-    walls = mesh.facets_satisfying(
-        lambda x: (np.abs(x[0]) > L - 1e-9) | (x[1] > L - 1e-9), boundaries_only=True
-    )
-    line = mesh.facets_satisfying(lambda x: x[1] < 1e-12, boundaries_only=True)
+    periodic = p.boundary == "periodic"
+    if periodic:
+        walls = np.array([], dtype=int)
+        line = mesh.facets_satisfying(lambda x: (x[1] < 1e-12) | (x[1] > L - 1e-9), boundaries_only=True)
+    else:
+        walls = mesh.facets_satisfying(
+            lambda x: (np.abs(x[0]) > L - 1e-9) | (x[1] > L - 1e-9), boundaries_only=True
+        )
+        line = mesh.facets_satisfying(lambda x: x[1] < 1e-12, boundaries_only=True)
+    pin = (0.0, L) if periodic else (L, L)
     fixed = []
     for name in S.names:
         b = S.bases[name]
         if name == "p":
-            fixed.append(S.global_dofs(name, [int(np.argmin(np.hypot(b.doflocs[0] - L, b.doflocs[1] - L)))]))
+            nearest = int(np.argmin(np.hypot(b.doflocs[0] - pin[0], b.doflocs[1] - pin[1])))
+            fixed.append(S.global_dofs(name, [nearest]))
             continue
-        if name in ("q0", "q1", "q2", "v0", "v1") + H_WITH_Q:
+        if walls.size and name in ("q0", "q1", "q2", "v0", "v1") + H_WITH_Q:
             # H zero where Q is held (see full_model.H_WITH_Q)
             fixed.append(S.global_dofs(name, b.get_dofs(facets=walls).all()))
         if name in ("q1", "v1", "h1"):

@@ -208,7 +208,9 @@ def solve(p: EnergyProblem, progress=None):
         x_new, rep = newton(system.residual, system.jacobian, x, fixed)
         iterations += rep.iterations
         e, d = energies(system, x_new), dissipation(system, x_new)
-        rows.append({"t": (k + 1) * p.dt, **e, **d, "residual": (e["E"] - rows[-1]["E"]) / p.dt + d["dissipation"]})
+        rows.append(
+            {"t": (k + 1) * p.dt, **e, **d, "residual": (e["E"] - rows[-1]["E"]) / p.dt + d["dissipation"]}
+        )
         x = x_new
         if progress and (k + 1) % 20 == 0:
             progress(f"{p.subsystem} dt {p.dt:g}: step {k + 1}/{steps}, F {e['F']:.6g}")

@@ -69,7 +69,8 @@ quarter in axisymmetric geometry, where the 2 pi r weight gives the half space z
 
 (c the thresholded concentration, as in the equations solved; it differs from (1 - phi)/2 only
 where phi > phi_c - d, i.e. where (1 - phi)/2 < 0.075); the dissipation rates diss_CH,
-diss_visc, diss_Q and their sum dissipation (:mod:`energy`: gamma|grad mu|^2, 2 eta D:D, Gamma H:H); and the defect cores.
+diss_visc, diss_Q and their sum dissipation (:mod:`energy`: gamma|grad mu|^2, 2 eta D:D,
+Gamma H:H); and the defect cores.
 
 Defect cores: the scalar order q = sqrt(3/2 Q:Q) on a uniform sampling grid (spacing h / 2) of
 the fine square, restricted to the nematic phase (phi < ``CORE_PHASE``, nematic fraction above
@@ -95,8 +96,8 @@ import skfem
 from lcverify import model as m
 from lcverify.model.terms import Terms
 from lcverify.protocol import NematicDropProblem
-from reference_solver.skfem import kinematics as K
 from reference_solver.skfem import energy, linalg, reduced
+from reference_solver.skfem import kinematics as K
 from reference_solver.skfem.drop import axis_crossing, ellipse_phi, graded_coordinates
 from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, H_WITH_Q, FullModel
 from reference_solver.skfem.stepper import StepFailure, fingerprinted, integrate
@@ -280,7 +281,8 @@ class DropSolver:
 
     def energies(self, x) -> dict:
         """F_m, F_LdG, F_e, F_a, F of eq. (29), F_kin, E = F + F_kin and the dissipation rates
-        diss_CH, diss_visc, diss_Q and their sum dissipation (:mod:`energy`), in L1 R (per eta_i R / sigma), whole domain."""
+        diss_CH, diss_visc, diss_Q and their sum dissipation (:mod:`energy`), in L1 R (per
+        eta_i R / sigma), whole domain."""
         return energy.budget(self.system, x, self.copies())
 
     def drop_size(self, x) -> float:
