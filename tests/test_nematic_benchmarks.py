@@ -151,3 +151,16 @@ def test_periodic_box_matches_the_walled_one_when_the_walls_are_far():
     assert len(periodic) > 10 and periodic.t.iloc[-1] == pytest.approx(walled.t.iloc[-1])
     on_walled_times = np.interp(walled.t, periodic.t, periodic.d)
     assert np.max(np.abs(walled.d.values - on_walled_times)) < 1e-3
+
+
+def test_saturn_ldg_constants_are_scene_settings():
+    """B/A and C/A reach the solver (a weaker B lowers q_e and moves the ring) and are range-checked."""
+    from lcverify.errors import SettingError
+
+    scene = get("saturn-ring")
+    with pytest.raises(SettingError, match="C_over_A"):
+        scene.resolve({"C_over_A": "1"})
+    assert scene.resolve({"B_over_A": "3"})["B_over_A"] == 3.0
+    weak_b = saturn.solve(SaturnProblem(**QUICK, B_over_A=3.0))
+    default = saturn.solve(SaturnProblem(**QUICK))
+    assert weak_b.rings == 1 and abs(weak_b.r_ring / default.r_ring - 1.0) > 1e-3

@@ -3,8 +3,8 @@ r"""saturn-ring: the -1/2 disclination ring around a sphere with homeotropic anc
 Q alone (no flow, phi = -1), axisymmetric, outside a sphere of radius a in a uniform far field
 q_e (e_z e_z - I/3), mirror symmetric about the equatorial plane; homeotropic anchoring, strong
 (``anchoring=strong``, Dirichlet) or finite (``anchoring=finite``, Robin with ``W_s`` in L1/a);
-LdG constants in the paper's appendix ratios B = 6A, C = -6A, A = -(a/ell_c)^2 L1/a^2 with the
-coherence length ell_c = sqrt(L1/|A|). Relaxed by the gradient flow d_t Q = Gamma H to a steady
+LdG constants A = -(a/ell_c)^2 L1/a^2 with the coherence length ell_c = sqrt(L1/|A|), and
+B = B_over_A A, C = C_over_A A (settings; default the paper's appendix ratios 6 and -6). Relaxed by the gradient flow d_t Q = Gamma H to a steady
 state (:class:`lcverify.protocol.SaturnProblem`).
 
 Observables (``observables.csv``: the steady state of the finest mesh-ladder run; every run of
@@ -76,6 +76,18 @@ class SaturnRing(Scene):
             high=1e4,
         ),
         "outer_radius": Setting(8.0, "outer boundary rho / a (far field imposed there)", low=3.0, high=50.0),
+        "B_over_A": Setting(
+            6.0,
+            "LdG constant B / A (A < 0; the paper's appendix: 6); B <= 0 keeps the nematic uniaxial prolate",
+            low=0.0,
+            high=100.0,
+        ),
+        "C_over_A": Setting(
+            -6.0,
+            "LdG constant C / A (the paper's appendix: -6); C > 0 bounds the energy below",
+            low=-100.0,
+            high=-0.01,
+        ),
     }
 
     def check_names(self, settings):
@@ -124,6 +136,8 @@ class SaturnRing(Scene):
                     outer_radius=settings["outer_radius"],
                     cells_per_coherence=cpc,
                     theta_cells_per_coherence=cpc / 2,
+                    B_over_A=settings["B_over_A"],
+                    C_over_A=settings["C_over_A"],
                 )
                 res = solve(prob, progress=progress)
                 cost.dofs += res.dofs
