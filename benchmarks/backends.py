@@ -1,8 +1,14 @@
-"""Saturn ring on both implementations, on the same mesh, in one run: wall time, Newton
-iterations and the result, with dolfinx's form compilation on a cold cache and on a warm one,
-and dolfinx under mpirun -n 1 and -n 2.
+"""Both implementations on the same mesh, in one run: wall time, Newton iterations and the
+result, with dolfinx's form compilation on a cold cache and on a warm one, and dolfinx under
+mpirun -n 1 and -n 2.
 
-    .venv/bin/python benchmarks/backends.py [a/ell_c] [cells per ell_c]
+    .venv/bin/python benchmarks/backends.py saturn [a/ell_c] [cells per ell_c]
+    .venv/bin/python benchmarks/backends.py chns [cells per side ...]
+
+``saturn``: the Saturn ring (default a/ell_c 10, 2 cells per ell_c). ``chns``: one BDF1 step of
+the all-terms Cahn-Hilliard-Navier-Stokes MMS problem of mms-chns-axi (default 16 32 64 cells
+per side), with its v L2 error, and the seconds per Newton iteration (scikit-fem keeps its
+factorised Jacobian across iterations, dolfinx refactorises at each).
 
 Needs .venv (scikit-fem with PARDISO) and .venv-dolfinx (`make dolfinx`). Each case runs in
 its own process; the table gives the ratios to the scikit-fem run.
@@ -18,32 +24,49 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SCRIPT = """
+HEADER = """
 import sys, time
 t0 = time.perf_counter()
-from lcverify.protocol import SaturnProblem
-from reference_solver.{backend}.saturn import solve
-a, cpc = float(sys.argv[1]), float(sys.argv[2])
-r = solve(SaturnProblem(a, cells_per_coherence=cpc, theta_cells_per_coherence=cpc / 2))
 try:
     from mpi4py import MPI
     rank = MPI.COMM_WORLD.rank
 except ImportError:
     rank = 0
-if rank == 0:
-    print(f"RESULT {{r.r_ring:.7f}} {{r.F:.7f}} {{r.dofs}} {{r.steps}} {{r.newton_iterations}}"
-          f" {{r.wall_seconds:.2f}} {{time.perf_counter() - t0:.2f}}")
 """
+SCRIPTS = {
+    "saturn": HEADER
+    + """
+from lcverify.protocol import SaturnProblem
+from reference_solver.{backend}.saturn import solve
+a, cpc = float(sys.argv[1]), float(sys.argv[2])
+r = solve(SaturnProblem(a, cells_per_coherence=cpc, theta_cells_per_coherence=cpc / 2))
+if rank == 0:
+    print(f"RESULT r_ring={{r.r_ring:.7f}} F={{r.F:.7f}} dofs={{r.dofs}} steps={{r.steps}}"
+          f" newton={{r.newton_iterations}} solve_s={{r.wall_seconds:.2f}}")
+""",
+    "chns": HEADER
+    + """
+from lcverify.scenes import get
+from reference_solver.{solver} import solve
+s = get("mms-chns-axi")
+r = solve(s._problem(s.space_solution, "all", int(sys.argv[1]), "BDF1", 0.5, 0.5))
+if rank == 0:
+    print(f"RESULT v_L2={{r.errors[('v', 'L2')]:.6e}} dofs={{r.dofs}} newton={{r.newton_iterations}}"
+          f" solve_s={{r.wall_seconds:.2f}}")
+""",
+}
+SOLVERS = {"skfem": "skfem.mms_full", "dolfinx": "dolfinx.chns"}
 
 
-def run(python, backend, args, mpi=0, cache=None):
+def run(case, backend, args, mpi=0, cache=None) -> dict:
+    python = str(ROOT / (".venv" if backend == "skfem" else ".venv-dolfinx") / "bin/python")
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     if cache:
         env["XDG_CACHE_HOME"] = cache
     if mpi:
         env["OMP_NUM_THREADS"] = "1"
     with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
-        f.write(SCRIPT.format(backend=backend))
+        f.write(SCRIPTS[case].format(backend=backend, solver=SOLVERS[backend]))
     cmd = [python, f.name, *args]
     if mpi:
         cmd = ["mpirun", "-n", str(mpi), "--oversubscribe", *cmd]
@@ -51,38 +74,41 @@ def run(python, backend, args, mpi=0, cache=None):
     out = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, check=True)
     total = time.perf_counter() - start
     line = next(ln for ln in out.stdout.splitlines() if ln.startswith("RESULT "))
-    r_ring, F, dofs, steps, its, solve_s, _ = line.split()[1:]
-    return {
-        "r_ring": float(r_ring),
-        "F": float(F),
-        "dofs": int(dofs),
-        "steps": int(steps),
-        "newton": int(its),
-        "solve_s": float(solve_s),
-        "process_s": total,
-    }
+    row = {k: float(v) for k, v in (kv.split("=") for kv in line.split()[1:])}
+    return {**row, "process_s": total}
 
 
-def main(argv):
-    args = argv[1:3] if len(argv) >= 3 else ["10", "2"]
+def compare(case, args) -> dict:
     cold = tempfile.mkdtemp(prefix="ffcx-cold-")
-    rows = {
-        "skfem (PARDISO)": run(str(ROOT / ".venv/bin/python"), "skfem", args),
-        "dolfinx, cold form cache": run(str(ROOT / ".venv-dolfinx/bin/python"), "dolfinx", args, cache=cold),
-        "dolfinx, warm cache": run(str(ROOT / ".venv-dolfinx/bin/python"), "dolfinx", args, cache=cold),
-        "dolfinx, mpirun -n 2": run(
-            str(ROOT / ".venv-dolfinx/bin/python"), "dolfinx", args, mpi=2, cache=cold
-        ),
+    return {
+        "skfem (PARDISO)": run(case, "skfem", args),
+        "dolfinx, cold form cache": run(case, "dolfinx", args, cache=cold),
+        "dolfinx, warm cache": run(case, "dolfinx", args, cache=cold),
+        "dolfinx, mpirun -n 2": run(case, "dolfinx", args, mpi=2, cache=cold),
     }
+
+
+def table(title, rows) -> None:
     base = rows["skfem (PARDISO)"]["process_s"]
-    print(f"Saturn ring a/ell_c = {args[0]}, {args[1]} cells per ell_c")
-    print("| run | r_ring | F | DOFs | steps | Newton | solve s | process s | / skfem |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    keys = [k for k in next(iter(rows.values())) if k != "process_s"]
+    print(title)
+    print("| run | " + " | ".join(keys) + " | s per Newton | process s | / skfem |")
+    print("|---|" + "---|" * (len(keys) + 3))
     for name, r in rows.items():
-        print(
-            f"| {name} | {r['r_ring']:.7f} | {r['F']:.7f} | {r['dofs']} | {r['steps']} | {r['newton']} | "
-            f"{r['solve_s']:.1f} | {r['process_s']:.1f} | {r['process_s'] / base:.2f} |"
-        )
+        per = r["solve_s"] / r["newton"] if r.get("newton") else float("nan")
+        cells = " | ".join(f"{r[k]:.7g}" for k in keys)
+        print(f"| {name} | {cells} | {per:.3g} | {r['process_s']:.1f} | {r['process_s'] / base:.2f} |")
+
+
+def main(argv) -> None:
+    case = argv[1] if len(argv) > 1 and argv[1] in SCRIPTS else "saturn"
+    rest = argv[2:] if len(argv) > 1 and argv[1] in SCRIPTS else argv[1:]
+    if case == "saturn":
+        args = rest[:2] if len(rest) >= 2 else ["10", "2"]
+        table(f"Saturn ring a/ell_c = {args[0]}, {args[1]} cells per ell_c", compare(case, args))
+        return
+    for n in rest or ["16", "32", "64"]:
+        table(f"CHNS MMS (mms-chns-axi, all terms, one BDF1 step), {n} x {n} cells", compare(case, [n]))
 
 
 if __name__ == "__main__":

@@ -51,6 +51,8 @@ def ladder(size: float, anchoring: str, W_s: float) -> list[dict]:
         )
     for row in rows:
         row["seconds to 0.5 %"] = reached
+        row["r_ring/a"] = f"{row['r_ring/a']:.5f}"  # the digits the convergence is judged on
+        row["change"] = f"{row['change']:.2e}"
     return rows
 
 

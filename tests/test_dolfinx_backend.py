@@ -157,3 +157,93 @@ def test_saturn_ring_under_mpi_matches_serial(tmp_path):
     assert out[1][2] == out[2][2]
     assert out[2][0] == pytest.approx(out[1][0], rel=1e-9)
     assert out[2][1] == pytest.approx(out[1][1], rel=1e-9)
+
+
+@pytest.mark.parametrize("scene", ["mms-chns-planar", "mms-chns-axi"])
+def test_chns_agrees_with_skfem_term_by_term(scene):
+    """Cahn-Hilliard-Navier-Stokes on dolfinx (its own weak form, UFL Jacobian, PETSc Newton and
+    MUMPS) against scikit-fem (pointwise densities, complex-step Jacobian, PARDISO) on the same
+    structured meshes: every coupling term alone and BDF2 give the same errors to 1e-4."""
+    from lcverify.protocol import load
+
+    s = get(scene)
+    for config, scheme in (("advect_phi", "BDF1"), ("korteweg", "BDF1"), ("all", "BDF2")):
+        prob = s._problem(s.space_solution, config, 4, scheme, 0.25, 0.5)
+        d = load("reference_solver.dolfinx.chns:solve")(prob)
+        k = load("reference_solver.skfem.mms_full:solve")(prob)
+        assert d.dofs == k.dofs and d.steps == k.steps
+        for key, value in k.errors.items():
+            assert d.errors[key] == pytest.approx(value, rel=1e-4), (config, key)
+
+
+def test_chns_refuses_what_it_does_not_solve():
+    from lcverify.protocol import load
+
+    s = get("mms-q-planar")
+    with pytest.raises(ValueError, match="modules"):
+        load("reference_solver.dolfinx.chns:solve")(s._problem(s.space_solution, "all", 2, "BDF1", 0.5, 0.5))
+
+
+CHNS_SCRIPT = """
+from mpi4py import MPI
+from lcverify.scenes import get
+from reference_solver.dolfinx.chns import solve
+s = get("mms-chns-axi")
+r = solve(s._problem(s.space_solution, "all", 8, "BDF1", 0.5, 0.5))
+if MPI.COMM_WORLD.rank == 0:
+    pairs = " ".join(f"{k[0]}-{k[1]}={v!r}" for k, v in sorted(r.errors.items()))
+    print(f"RESULT {pairs} dofs={r.dofs}")
+"""
+
+
+@pytest.mark.mpi
+def test_chns_under_mpi_matches_serial(tmp_path):
+    out = {
+        n: dict(kv.split("=") for kv in text.split())
+        for n, text in _result_lines(tmp_path, "chns.py", CHNS_SCRIPT).items()
+    }
+    assert out[1]["dofs"] == out[2]["dofs"]
+    for key, serial in out[1].items():
+        assert float(out[2][key]) == pytest.approx(float(serial), rel=1e-9), key
+
+
+SMALL_DROP = ("planar", 0.1, 1.0, 0.08, 0.08**2, 0.0, 1.0, (), 4.0, 1.5)
+
+
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+def test_retraction_agrees_with_skfem(geometry):
+    """The same drop on the same mesh: dolfinx with a fixed step ramp and no error control, the
+    reference with its adaptive BDF stepper. D(t) and the energy agree to the time error."""
+    from lcverify.protocol import RetractionProblem
+    from reference_solver.dolfinx.retraction import solve_retraction as on_dolfinx
+    from reference_solver.skfem.drop import solve_retraction as on_skfem
+
+    p = RetractionProblem(geometry, *SMALL_DROP[1:])
+    d, cost = on_dolfinx(p)
+    s, _ = on_skfem(p)
+    assert cost["dofs"] == on_skfem(p)[1]["dofs"]
+    for row in (1, -1):  # both take dt0 first, and both end on t_end
+        assert d.t.iloc[row] == pytest.approx(s.t.iloc[row])
+        for column, rtol in (("D", 2e-3), ("E", 1e-5), ("volume", 1e-6)):
+            assert d[column].iloc[row] == pytest.approx(s[column].iloc[row], rel=rtol), (row, column)
+    assert d.finite.all() and (np.diff(d.E) < 0).all()
+
+
+RETRACTION_SCRIPT = """
+from mpi4py import MPI
+from lcverify.protocol import RetractionProblem
+from reference_solver.dolfinx.retraction import solve_retraction
+p = RetractionProblem("axisymmetric", 0.1, 1.0, 0.08, 0.0064, 0.0, 0.3, (), 4.0, 1.5)
+table, cost = solve_retraction(p)
+if MPI.COMM_WORLD.rank == 0:
+    last = table.iloc[-1]
+    print(f"RESULT {last.D!r} {last.E!r} {last.volume!r} {cost['dofs']}")
+"""
+
+
+@pytest.mark.mpi
+def test_retraction_under_mpi_matches_serial(tmp_path):
+    out = {n: text.split() for n, text in _result_lines(tmp_path, "retraction.py", RETRACTION_SCRIPT).items()}
+    assert out[1][3] == out[2][3]
+    for serial, parallel in zip(out[1][:3], out[2][:3]):
+        assert float(parallel) == pytest.approx(float(serial), rel=1e-9)

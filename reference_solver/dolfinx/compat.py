@@ -25,6 +25,19 @@ def rectangle(comm, domain, n: int):
     )
 
 
+def mesh_from(comm, points, cells):
+    """A P1 triangle mesh from (n, 2) points and (m, 3) cells given on rank 0 (e.g. a scikit-fem
+    mesh's p.T and t.T), distributed by dolfinx."""
+    import ufl as _ufl
+
+    if comm.rank != 0:
+        points, cells = np.empty((0, 2)), np.empty((0, 3), dtype=np.int64)
+    element = _ufl.VectorElement("Lagrange", "triangle", 1)
+    return dmesh.create_mesh(
+        comm, np.asarray(cells, dtype=np.int64), np.asarray(points, dtype=float), _ufl.Mesh(element)
+    )
+
+
 def boundary_dofs(V, marker):
     domain = V.mesh
     facets = dmesh.locate_entities_boundary(domain, domain.topology.dim - 1, marker)

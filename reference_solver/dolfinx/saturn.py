@@ -28,6 +28,7 @@ from petsc4py import PETSc
 from lcverify import model as m
 from lcverify.model import tensor as T
 from lcverify.protocol import SaturnProblem, SaturnResult
+from reference_solver.dolfinx import compat
 from reference_solver.skfem import reduced
 from reference_solver.skfem import saturn as reference
 
@@ -35,11 +36,8 @@ AXI = reduced.AXISYMMETRIC
 
 
 def _mesh(p: SaturnProblem, comm):
-    skm = reference.mesh_for(p)
-    cells = skm.t.T.astype(np.int64) if comm.rank == 0 else np.empty((0, 3), dtype=np.int64)
-    points = skm.p.T if comm.rank == 0 else np.empty((0, 2))
-    element = ufl.VectorElement("Lagrange", "triangle", 1)
-    return dmesh.create_mesh(comm, cells, points, ufl.Mesh(element))
+    skm = reference.mesh_for(p) if comm.rank == 0 else None
+    return compat.mesh_from(comm, skm.p.T if skm is not None else None, skm.t.T if skm is not None else None)
 
 
 def _uniaxial(nr, nz, q_e):

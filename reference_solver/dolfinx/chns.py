@@ -1,0 +1,278 @@
+r"""Cahn-Hilliard-Navier-Stokes on dolfinx: :class:`lcverify.protocol.CoupledProblem` with the
+modules ``flow`` and ``phase`` (the mms-chns-* scenes), a second implementation beside
+``reference_solver.skfem.mms_full``.
+
+Taylor-Hood P2/P1 for (v, p) and P2/P2 for (phi, mu) in one mixed space; w = 1 or 2 pi r:
+
+.. math::
+
+    R_v &= \int [\rho(\phi)(d_t v + v\cdot\nabla v - g)\cdot w_v + \tau:\nabla w_v
+           - \mu\nabla\phi\cdot w_v - f_v\cdot w_v]\, w \\
+    R_p &= -\int q\,(\nabla\cdot v - f_p)\, w \\
+    R_\phi &= \int [(d_t\phi + v\cdot\nabla\phi - f_\phi)\psi + \gamma\nabla\mu\cdot\nabla\psi]\, w \\
+    R_\mu &= \int [(\mu - f_\mu)\chi - \lambda\nabla\phi\cdot\nabla\chi - f_0'(\phi)\chi]\, w
+
+with tau = -p I + 2 eta(phi) D, rho and eta of eqs. (17)-(18), f_0' the double well's
+derivative: every coefficient function (density, viscous stress, rate of strain, double well,
+the axisymmetric hoop entries of grad v) is lcverify.model's, evaluated on UFL expressions; the
+weak form is written here, the physics is not. Dirichlet data from the exact solution on the
+boundary (on the axis only v_r), the pressure fixed at the corner (a1, b1), BDF1/BDF2 with a
+constant step (BDF2 started from the exact solution at t0 and t0 + dt), Newton with the UFL
+Jacobian and MUMPS; errors at t_end as the protocol defines them. Runs serially or under mpirun.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+from petsc4py import PETSc
+
+from lcverify import model as m
+from lcverify.model import axisymmetric as ax
+from lcverify.model import tensor as T
+from lcverify.protocol import CoupledProblem, CoupledResult
+from reference_solver.dolfinx import compat
+from reference_solver.skfem import bdf
+
+MODULES = {"flow", "phase"}
+
+
+def _check(p: CoupledProblem) -> None:
+    if set(p.modules) != MODULES:
+        raise ValueError(f"the dolfinx CHNS solves the modules {sorted(MODULES)}, got {list(p.modules)}")
+    if p.prescribed:
+        raise ValueError("the dolfinx CHNS solves every field (prescribed must be empty)")
+    if p.coupling != "monolithic":
+        raise ValueError("the dolfinx CHNS is monolithic (coupling='monolithic')")
+    if p.scheme not in ("BDF1", "BDF2"):
+        raise ValueError(f"scheme must be 'BDF1' or 'BDF2', got {p.scheme!r}")
+
+
+def gradient(u, geometry, r):
+    """3x3 G[i][j] = d_i u_j of a 2-vector UFL field (with the hoop entry u_r / r)."""
+    du0, du1 = [u[0].dx(0), u[1].dx(0)], [u[0].dx(1), u[1].dx(1)]
+    if geometry == "axisymmetric":
+        return ax.grad_vector([u[0], u[1]], du0, du1, r)
+    return [[du0[0], du0[1], 0.0], [du1[0], du1[1], 0.0], [0.0, 0.0, 0.0]]
+
+
+def _divergence(u, geometry, r):
+    if geometry == "axisymmetric":
+        return ax.divergence([u[0], u[1]], [u[0].dx(0), u[1].dx(0)], [u[0].dx(1), u[1].dx(1)], r)
+    return u[0].dx(0) + u[1].dx(1)
+
+
+def residual(U, U1, U2, tests, c, terms, geometry, dt, a, srcs):
+    """The weak residual of the module docstring: U the unknown, U1 and U2 the two previous
+    steps, a the BDF weights (a0 U + a1 U1 + a2 U2)/dt as Constants, srcs the sources."""
+    tm, geo = terms, geometry
+    x = ufl.SpatialCoordinate(U.function_space.mesh)
+    c_rho = c if tm.density_contrast else c.with_(rho_n=c.rho_i)
+    c_eta = c if tm.viscosity_contrast else c.with_(eta_n=c.eta_i)
+    v, pr, phi, mu = ufl.split(U)
+    v1, _, phi1, _ = ufl.split(U1)
+    v2, _, phi2, _ = ufl.split(U2)
+    wv, q, psi, chi = tests
+    r = x[0]
+    weight = 2 * math.pi * r if geo == "axisymmetric" else 1.0
+    # without a contrast (switched off, or equal values), eq. (17)/(18) are constants: evaluated
+    # at phi = 1 (a UFL expression whose phi-derivative cancels to a literal 0.0 is refused by
+    # FFCx 0.5's code generation)
+    rho = m.density(phi if c_rho.rho_n != c_rho.rho_i else 1.0, c_rho)
+    Gv = gradient(v, geo, r)
+    accel = [(a[0] * v[j] + a[1] * v1[j] + a[2] * v2[j]) / dt for j in range(2)]
+    if tm.inertia:
+        accel = [accel[j] + sum(v[i] * Gv[i][j] for i in range(2)) for j in range(2)]
+    tau = m.viscous_stress(phi if c_eta.eta_n != c_eta.eta_i else 1.0, m.rate_of_strain(Gv), c_eta)
+    momentum = T.ddot(tau, gradient(wv, geo, r)) - pr * _divergence(wv, geo, r)
+    gravity = (0.0, -c.g)
+    for j in range(2):
+        momentum += (rho * (accel[j] - gravity[j]) - srcs["v"][j]) * wv[j]
+        if tm.korteweg:
+            momentum -= mu * phi.dx(j) * wv[j]
+    continuity = -q * (_divergence(v, geo, r) - srcs["p"])
+    rate = (a[0] * phi + a[1] * phi1 + a[2] * phi2) / dt
+    if tm.advect_phi:
+        rate = rate + v[0] * phi.dx(0) + v[1] * phi.dx(1)
+    phase = (rate - srcs["phi"]) * psi + c.gamma * ufl.dot(ufl.grad(mu), ufl.grad(psi))
+    potential = (mu - srcs["mu"]) * chi - c.lam * ufl.dot(ufl.grad(phi), ufl.grad(chi))
+    potential -= m.double_well_derivative(phi, c) * chi
+    dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": 8})
+    return (momentum + continuity + phase + potential) * weight * dx
+
+
+def mixed_space(domain):
+    """(v, p, phi, mu): Taylor-Hood P2^2/P1 and P2/P2, one mixed space (sub-spaces 0..3)."""
+    cell = domain.ufl_cell()
+    P2 = ufl.FiniteElement("CG", cell, 2)
+    element = ufl.MixedElement([ufl.VectorElement("CG", cell, 2), ufl.FiniteElement("CG", cell, 1), P2, P2])
+    return fem.FunctionSpace(domain, element)
+
+
+def newton_solver(comm, F, U, bcs, rtol=1e-10, atol=1e-12, max_it=25):
+    """PETSc-side Newton with the UFL Jacobian and MUMPS."""
+    from dolfinx.fem.petsc import NonlinearProblem
+    from dolfinx.nls.petsc import NewtonSolver
+
+    newton = NewtonSolver(comm, NonlinearProblem(F, U, bcs=bcs, J=ufl.derivative(F, U)))
+    newton.rtol, newton.atol, newton.max_it = rtol, atol, max_it
+    ksp = newton.krylov_solver
+    ksp.setType("preonly")
+    ksp.getPC().setType("lu")
+    ksp.getPC().setFactorSolverType("mumps")
+    return newton
+
+
+class _Exact:
+    """The exact fields as UFL expressions of (x, t), and their interpolation into W."""
+
+    def __init__(self, p: CoupledProblem, W, x, t):
+        self.p, self.W, self.t = p, W, t
+        e = p.exact
+        self.ufl = {
+            "v": [compat.as_ufl(e["v"][k], x, t) for k in range(2)],
+            "p": compat.as_ufl(e["p"], x, t),
+            "phi": compat.as_ufl(e["phi"], x, t),
+            "mu": compat.as_ufl(e["mu"], x, t),
+        }
+        self.subs = {}  # (sub-space index path) -> (collapsed space, map into W, expression)
+        for path, expr in (((0, 0), "v0"), ((0, 1), "v1"), ((1,), "p"), ((2,), "phi"), ((3,), "mu")):
+            sub = W
+            for i in path:
+                sub = sub.sub(i)
+            space, dofs = sub.collapse()
+            value = self.ufl["v"][path[1]] if expr.startswith("v") else self.ufl[expr]
+            self.subs[expr] = (
+                sub,
+                space,
+                np.asarray(dofs),
+                fem.Expression(value, space.element.interpolation_points()),
+            )
+
+    def fill(self, U, time_value) -> None:
+        """U = the interpolant of the exact solution at time_value."""
+        self.t.value = time_value
+        for _, space, dofs, expr in self.subs.values():
+            f = fem.Function(space)
+            f.interpolate(expr)
+            U.x.array[dofs] = f.x.array
+        U.x.scatter_forward()
+
+
+def _boundary_conditions(p: CoupledProblem, exact: _Exact, domain):
+    """(bcs, update(t)): exact values on the boundary (axis: v_r only), p at the corner."""
+    from dolfinx import mesh as dmesh
+
+    (a0, a1), (b0, b1) = p.domain
+    on_axis = p.geometry == "axisymmetric" and abs(a0) < 1e-14
+    fdim = domain.topology.dim - 1
+
+    def off_axis(X):
+        return (X[0] > a0 + 1e-12) | np.isclose(X[1], b0) | np.isclose(X[1], b1)
+
+    everywhere = dmesh.locate_entities_boundary(domain, fdim, lambda X: np.full(X.shape[1], True))
+    outer = dmesh.locate_entities_boundary(domain, fdim, off_axis) if on_axis else everywhere
+    bcs, funcs = [], []
+    for name, (sub, space, _, expr) in exact.subs.items():
+        g = fem.Function(space)
+        if name == "p":
+            dofs = fem.locate_dofs_geometrical(
+                (sub, space), lambda X: np.isclose(X[0], a1) & np.isclose(X[1], b1)
+            )
+        else:
+            facets = everywhere if (name == "v0" and on_axis) else outer
+            dofs = fem.locate_dofs_topological((sub, space), fdim, facets)
+        bcs.append(fem.dirichletbc(g, dofs, sub))
+        funcs.append((g, expr))
+
+    def update(time_value):
+        exact.t.value = time_value
+        for g, expr in funcs:
+            g.interpolate(expr)
+
+    return bcs, update
+
+
+def _errors(U, exact: _Exact, p: CoupledProblem, x) -> dict:
+    v, pr, phi, mu = ufl.split(U)
+    weight = 2 * math.pi * x[0] if p.geometry == "axisymmetric" else 1.0
+    dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": 10})
+
+    def integral(expr):
+        return compat.assemble_scalar(expr * weight * dx)
+
+    ex = exact.ufl
+    out = {}
+    ev = [v[k] - ex["v"][k] for k in range(2)]
+    out[("v", "L2")] = math.sqrt(integral(sum(e * e for e in ev)))
+    out[("v", "H1")] = math.sqrt(integral(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in ev)))
+    for name, field in (("phi", phi), ("mu", mu)):
+        e = field - ex[name]
+        out[(name, "L2")] = math.sqrt(integral(e * e))
+        out[(name, "H1")] = math.sqrt(integral(ufl.dot(ufl.grad(e), ufl.grad(e))))
+    e = pr - ex["p"]
+    mean = integral(e) / integral(1.0 + 0.0 * x[0])
+    out[("p", "L2")] = math.sqrt(integral((e - mean) * (e - mean)))
+    return out
+
+
+def solve(problem: CoupledProblem) -> CoupledResult:
+    start = time.perf_counter()
+    p = problem
+    _check(p)
+    comm = MPI.COMM_WORLD
+    domain = compat.rectangle(comm, p.domain, p.cells_per_side)
+    W = mixed_space(domain)
+    U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
+    x = ufl.SpatialCoordinate(domain)
+    t = fem.Constant(domain, PETSc.ScalarType(p.t0))
+    dt = fem.Constant(domain, PETSc.ScalarType(p.dt))
+    order = 1 if p.scheme == "BDF1" else 2
+    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (*bdf.weights(order), 0.0)[:3]]
+    s = p.sources
+    srcs = {
+        "v": [compat.as_ufl(s["v"][k], x, t) if "v" in s else 0.0 for k in range(2)],
+        **{k: compat.as_ufl(s[k], x, t) if k in s else 0.0 for k in ("p", "phi", "mu")},
+    }
+    F = residual(U, U1, U2, ufl.TestFunctions(W), p.coefficients, p.terms, p.geometry, dt, a, srcs)
+    exact = _Exact(p, W, x, t)
+    bcs, update = _boundary_conditions(p, exact, domain)
+
+    newton = newton_solver(comm, F, U, bcs)
+
+    times = [p.t0 + k * p.dt for k in range(order)]
+    if order == 2:
+        exact.fill(U2, times[0])
+    exact.fill(U1, times[-1])
+    time_now = times[-1]
+    steps, iterations = 0, 0
+    nsteps = int(round((p.t_end - p.t0) / p.dt)) - (order - 1)
+    for _ in range(nsteps):
+        time_now += p.dt
+        update(time_now)  # also sets t for the sources
+        U.x.array[:] = U1.x.array
+        its, converged = newton.solve(U)
+        if not converged:
+            raise RuntimeError(f"dolfinx CHNS: Newton did not converge at t = {time_now:g}")
+        iterations += its
+        steps += 1
+        U2.x.array[:] = U1.x.array
+        U1.x.array[:] = U.x.array
+    t.value = time_now
+    errors = _errors(U, exact, p, x)
+    (a0_, a1_), _ = p.domain
+    dofs = W.dofmap.index_map.size_global * W.dofmap.index_map_bs
+    return CoupledResult(
+        errors,
+        dofs,
+        (a1_ - a0_) / p.cells_per_side,
+        steps,
+        iterations,
+        "mumps (PETSc)",
+        time.perf_counter() - start,
+    )
