@@ -62,6 +62,8 @@ DEFAULT_BANDS = [
     ("newtonian-*", "D", Band(rtol=RATE_TOL)),
     ("newtonian-*", "D_theory", Band(rtol=RATE_TOL)),
     ("newtonian-*", "volume", Band(rtol=VOLUME_TOL)),
+    # the dissipation of a small deformation goes as D^2: twice the band of D
+    ("newtonian-*", "diss*", Band(rtol=2 * RATE_TOL)),
     ("static-drop-*", "pressure_jump", Band(rtol=LAPLACE_TOL)),
     ("static-drop-*", "max_speed", Band(atol=SPURIOUS_MAX)),
     ("static-drop-*", "ladder:error", Band(atol=LAPLACE_TOL)),
