@@ -4,8 +4,9 @@ Q alone (no flow, phi = -1), axisymmetric, outside a sphere of radius a in a uni
 q_e (e_z e_z - I/3), mirror symmetric about the equatorial plane; homeotropic anchoring, strong
 (``anchoring=strong``, Dirichlet) or finite (``anchoring=finite``, Robin with ``W_s`` in L1/a);
 LdG constants A = -(a/ell_c)^2 L1/a^2 with the coherence length ell_c = sqrt(L1/|A|), and
-B = B_over_A A, C = C_over_A A (settings; default the paper's appendix ratios 6 and -6). Relaxed by the gradient flow d_t Q = Gamma H to a steady
-state (:class:`lcverify.protocol.SaturnProblem`).
+B = B_over_A A, C = C_over_A A (settings; default the paper's appendix ratios 6 and -6).
+Relaxed by the gradient flow d_t Q = Gamma H to a steady state
+(:class:`lcverify.protocol.SaturnProblem`).
 
 Observables (``observables.csv``: the steady state of the finest mesh-ladder run; every run of
 the ladders in ``tables/runs.csv``): ``r_ring`` (ring radius / a:
