@@ -33,9 +33,5 @@ def test_restart_from_checkpoint_reproduces_the_uninterrupted_run(tmp_path, monk
     assert calls["n"] == 1
     assert cost["resumed"] and cost["wall_seconds"] > 0
     assert len(resumed) == len(full)
-    assert np.allclose(
-        resumed[["t", "a", "b", "D"]].to_numpy(),
-        full[["t", "a", "b", "D"]].to_numpy(),
-        rtol=1e-10,
-        atol=1e-12,
-    )
+    assert list(resumed.columns) == list(full.columns)  # the energy budget included
+    assert np.allclose(resumed.to_numpy(), full.to_numpy(), rtol=1e-10, atol=1e-12)
