@@ -64,9 +64,8 @@ def main(argv) -> None:
         case = int(df.case.iloc[0])
         fits.append((case, f, float(df.d_s.iloc[-1] - df.d_s.iloc[0])))
         for r in df.itertuples():
-            print(
-                f"| {case} | {r.l_ec:g} | {r.t:g} | {r.b_minus_a:.4f} | {r.b_minus_a / r.l_ec:.3f} | {r.d_s:.3f} |"
-            )
+            ratio = r.b_minus_a / r.l_ec
+            print(f"| {case} | {r.l_ec:g} | {r.t:g} | {r.b_minus_a:.4f} | {ratio:.3f} | {r.d_s:.3f} |")
         line = ax[0].plot(df.l_ec, df.b_minus_a, "o", label=f"Case {case}")[0]
         xs = np.linspace(0.0, df.l_ec.max(), 20)
         ax[0].plot(xs, f["slope"] * xs, "-", color=line.get_color())
