@@ -137,6 +137,21 @@ def test_saturn_ring_agrees_with_the_skfem_implementation():
     assert d.F_elastic == pytest.approx(s.F_elastic, rel=1e-6)
 
 
+def test_saturn_ring_with_finite_anchoring_agrees_with_the_skfem_implementation():
+    """Robin anchoring on the sphere (W_s a/L1 = 10, the ring pulled in to about 1.06 a): the
+    same ring, energy and surface energy on both implementations."""
+    from lcverify.protocol import SaturnProblem
+    from reference_solver.dolfinx import saturn as dolfinx_saturn
+    from reference_solver.skfem import saturn as skfem_saturn
+
+    p = SaturnProblem(**SATURN, anchoring="finite", W_s=10.0)
+    d, s = dolfinx_saturn.solve(p), skfem_saturn.solve(p)
+    assert d.rings == s.rings == 1
+    assert d.r_ring == pytest.approx(s.r_ring, rel=2e-5)
+    assert d.F == pytest.approx(s.F, rel=1e-6)
+    assert d.F_surface == pytest.approx(s.F_surface, rel=1e-6) and d.F_surface > 0.1 * d.F
+
+
 SATURN_SCRIPT = """
 from mpi4py import MPI
 from lcverify.protocol import SaturnProblem

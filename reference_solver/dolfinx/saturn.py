@@ -47,8 +47,8 @@ def _uniaxial(nr, nz, q_e):
 
 
 def solve(p: SaturnProblem, progress=None) -> SaturnResult:
-    if p.anchoring != "strong":
-        raise ValueError("the dolfinx Saturn ring implements strong anchoring only (anchoring='strong')")
+    if p.anchoring not in ("strong", "finite"):
+        raise ValueError(f"anchoring must be 'strong' or 'finite', got {p.anchoring!r}")
     start = time.perf_counter()
     comm = MPI.COMM_WORLD
     c = reference.coefficients(p)
@@ -73,6 +73,13 @@ def solve(p: SaturnProblem, progress=None) -> SaturnResult:
     integrand = T.ddot(rate, Psi) + c.Gamma * sum(T.ddot(flux[i], GPsi[i]) for i in range(3))
     dx = ufl.Measure("dx", domain=domain, metadata={"quadrature_degree": 6})
     F = integrand * 2 * np.pi * r * dx
+    surface = None
+    if p.anchoring == "finite":  # Robin: Gamma W_s (Q - Q_s) : Psi on the sphere, as the reference
+        ds_sphere = _sphere_measure(domain)
+        Qs = _easy_tensor(x, c.q_e)
+        F = F + c.Gamma * p.W_s * _robin(q, psi, Qs) * 2 * np.pi * r * ds_sphere
+        dev = T.sub(Q, Qs)
+        surface = 0.5 * p.W_s * T.ddot(dev, dev) * 2 * np.pi * r * ds_sphere
     J = ufl.derivative(F, q)
 
     # initial guess and boundary values, as the reference implementation
@@ -95,7 +102,7 @@ def solve(p: SaturnProblem, progress=None) -> SaturnResult:
     ksp.setType("preonly")
     ksp.getPC().setType("lu")
     ksp.getPC().setFactorSolverType("mumps")
-    F0 = _energy(Q, GQ, c, domain)
+    F0 = _energy(Q, GQ, c, domain) + _surface_energy(surface)
     steps, iterations, change, dt_value = 0, 0, np.inf, 1e-3
     while steps < 200:
         q_old.x.array[:] = q.x.array
@@ -118,15 +125,29 @@ def solve(p: SaturnProblem, progress=None) -> SaturnResult:
             break
         if its <= 5:
             dt_value = min(2 * dt_value, 1e8)
-    F_end = _energy(Q, GQ, c, domain)
+    F_volume = _energy(Q, GQ, c, domain)
+    Fs = _surface_energy(surface)
     Fe = _integral(m.elastic_energy_density(GQ, c), domain)
-    Fb = F_end - Fe
+    Fb = F_volume - Fe
     profile = _equator_profile(V, q, comm)
     r_ring, core, rings = reference.ring_observables(profile, c.q_e)
     wall = time.perf_counter() - start
     dofs = V.dofmap.index_map.size_global * 3
     return SaturnResult(
-        r_ring, core, rings, F_end, Fe, Fb, 0.0, F0, dofs, steps, iterations, "mumps (PETSc)", wall, profile
+        r_ring,
+        core,
+        rings,
+        F_volume + Fs,
+        Fe,
+        Fb,
+        Fs,
+        F0,
+        dofs,
+        steps,
+        iterations,
+        "mumps (PETSc)",
+        wall,
+        profile,
     )
 
 
@@ -152,11 +173,12 @@ def _boundary_conditions(V, domain, p, q_e):
 
     for k in range(3):
         fix(k, outer, lambda X, k=k: np.full(X.shape[1], far[k]))
-        fix(
-            k,
-            sphere,
-            lambda X, k=k: _uniaxial(X[0] / np.hypot(X[0], X[1]), X[1] / np.hypot(X[0], X[1]), q_e)[k],
-        )
+        if p.anchoring == "strong":
+            fix(
+                k,
+                sphere,
+                lambda X, k=k: _uniaxial(X[0] / np.hypot(X[0], X[1]), X[1] / np.hypot(X[0], X[1]), q_e)[k],
+            )
     for k in (0, 1):
         fix(k, axis, lambda X: np.zeros(X.shape[1]))
     fix(1, plane, lambda X: np.zeros(X.shape[1]))
@@ -168,6 +190,38 @@ def _integral(expr, domain) -> float:
     dx = ufl.Measure("dx", domain=domain, metadata={"quadrature_degree": 6})
     local = fem.assemble_scalar(fem.form(expr * 2 * np.pi * x[0] * dx))
     return domain.comm.allreduce(local, op=MPI.SUM)
+
+
+def _easy_tensor(x, q_e):
+    """Q_s = q_e (nu nu - I/3) on the sphere, nu = x/|x|, as the reference's (3x3, UFL)."""
+    rho = ufl.sqrt(x[0] * x[0] + x[1] * x[1])
+    return reduced.tensor(_uniaxial(x[0] / rho, x[1] / rho, q_e), (0, 0, 0), (0, 0, 0), AXI, x[0])[0]
+
+
+def _robin(q, psi, Qs):
+    """(Q - Q_s) : Psi with Q = sum_a q_a B_a, Psi = sum_a psi_a B_a, through the Gram matrix
+    B_a : B_b of the reduced basis (FFCx 0.5 cannot compile the Jacobian of the expanded
+    product on facets: its literal coefficients cancel)."""
+    B = reduced.tensor_basis(AXI)
+    out = 0
+    for a in range(3):
+        row = sum(T.ddot(B[a], B[b]) * q[b] for b in range(3) if T.ddot(B[a], B[b]) != 0.0)
+        out = out + (row - T.ddot(Qs, B[a])) * psi[a]
+    return out
+
+
+def _sphere_measure(domain):
+    """ds restricted to the sphere rho = 1 (facets tagged 1)."""
+    fdim = domain.topology.dim - 1
+    facets = np.sort(
+        dmesh.locate_entities_boundary(domain, fdim, lambda X: np.hypot(X[0], X[1]) < 1.0 + 1e-9)
+    )
+    tags = dmesh.meshtags(domain, fdim, facets, np.ones(facets.size, dtype=np.int32))
+    return ufl.Measure("ds", domain=domain, subdomain_data=tags, metadata={"quadrature_degree": 6})(1)
+
+
+def _surface_energy(surface) -> float:
+    return 0.0 if surface is None else compat.assemble_scalar(surface)
 
 
 def _energy(Q, GQ, c, domain) -> float:
