@@ -121,7 +121,7 @@ def cmd_compare(args) -> int:
     from lcverify import compare as cmp
     from lcverify.report import markdown_table
 
-    c = cmp.compare(args.dirs, cmp.parse_tolerances(args.tolerance))
+    c = cmp.compare(args.dirs, cmp.parse_tolerances(args.tolerance), args.from_time)
     md = cmp.write_outputs(args.out, c, figures=not args.no_figures)
     levels = sorted({r.level for r in c.runs})
     if len(levels) > 1:
@@ -200,6 +200,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     c.add_argument("--json", action="store_true", help="one JSON object per observable and run")
     c.add_argument("--no-figures", action="store_true", help="write compare.md only")
+    c.add_argument(
+        "--from-time",
+        type=float,
+        default=None,
+        metavar="T",
+        help="compare the observables from time T on (past an initial layer; tables unaffected)",
+    )
     c.add_argument(
         "--tolerance",
         action="append",

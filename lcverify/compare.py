@@ -1,10 +1,11 @@
 """``lcverify compare DIR_A DIR_B [...]``: results of one scene side by side, judged by bands.
 
 Observables go on one time base: the union of the runs' output times inside the overlap of
-their time ranges, every run linearly interpolated onto it. Tables without a time column
-(convergence ladders) are matched row by row on their key columns: the text columns and the
-ladder columns (:data:`LADDER_KEYS`: h, dt, eps, level, ...), or a scene's optional
-``compare_keys`` = {table: [columns]}. Cost columns (DOFs, wall seconds) are not compared.
+their time ranges (from ``--from-time T`` on, if given), every run linearly interpolated onto
+it. Tables without a time column (convergence ladders) are matched row by row on their key
+columns: the text columns and the ladder columns (:data:`LADDER_KEYS`: h, dt, eps, level,
+...), or a scene's optional ``compare_keys`` = {table: [columns]}. Cost columns (DOFs, wall
+seconds) are not compared.
 
 Each observable of each later run is compared with the first run's: max |b - a|, max |b - a|/|a|
 and whether |b - a| <= atol + rtol |a| at every point (its :class:`Band`). Bands come from
@@ -186,11 +187,16 @@ def _require(dirs, frames, columns, filename):
                 )
 
 
-def align_observables(dirs, runs) -> Aligned:
+def align_observables(dirs, runs, t_from: float | None = None) -> Aligned:
+    """The observables on the union of output times in the runs' common time range (from
+    ``t_from`` on, when given: e.g. past an initial layer that runs with different time steps
+    resolve at different times)."""
     obs = [r.observables for r in runs]
     columns = [c for c in obs[0].columns if c != "t"]
     _require(dirs, obs, columns, "observables.csv")
     lo, hi = max(o.t.iloc[0] for o in obs), min(o.t.iloc[-1] for o in obs)
+    if t_from is not None:
+        lo = max(lo, t_from)
     if lo > hi:
         spans = ", ".join(
             f"{d}/observables.csv [{o.t.iloc[0]:g}, {o.t.iloc[-1]:g}]" for d, o in zip(dirs, obs)
@@ -289,22 +295,26 @@ class Comparison:
     bands: list[tuple[str, Band]]
     aligned: list[Aligned]
     diffs: list[Difference]
+    t_from: float | None = None
 
     @property
     def beyond(self) -> list[Difference]:
         return [d for d in self.diffs if d.within is False]
 
 
-def compare(dirs: list[str], tolerances=()) -> Comparison:
-    """Load, align and judge; bad input raises ResultsError or SettingError (one line each)."""
+def compare(dirs: list[str], tolerances=(), t_from: float | None = None) -> Comparison:
+    """Load, align and judge; bad input raises ResultsError or SettingError (one line each).
+    ``t_from``: compare the observables from this time on (tables are not affected)."""
+    if t_from is not None and not np.isfinite(t_from):
+        raise SettingError(f"--from-time = {t_from!r}: must be a finite time")
     scene, runs = load(dirs)
     bands = bands_for(scene, tolerances)
-    aligned = [align_observables(dirs, runs)]
+    aligned = [align_observables(dirs, runs, t_from)]
     aligned += [align_table(scene, name, dirs, runs) for name in sorted(runs[0].tables)]
     diffs = [d for a in aligned for d in differences(a, dirs, bands)]
     if not diffs:
         raise ResultsError(f"{dirs[0]}: nothing to compare (no observables besides 't', no tables)")
-    return Comparison(scene, list(dirs), runs, bands, aligned, diffs)
+    return Comparison(scene, list(dirs), runs, bands, aligned, diffs, t_from)
 
 
 def difference_table(diffs: list[Difference]) -> pd.DataFrame:
@@ -352,7 +362,12 @@ def write_outputs(out_dir, c: Comparison, figures: bool = True) -> Path:
         f"# {c.scene.name}: comparison against {dirs[0]}\n",
         markdown_table(meta) + "\n",
         "Units: nondimensional (lengths in R, time in eta_host R / sigma).",
-        "A run is within its band where |b - a| <= atol + rtol |a| at every common point.\n",
+        "A run is within its band where |b - a| <= atol + rtol |a| at every common point."
+        + (
+            f" Observables are compared from t = {c.t_from:g} on (--from-time).\n"
+            if c.t_from is not None
+            else "\n"
+        ),
         markdown_table(difference_table(c.diffs)) + "\n",
     ]
     for a in c.aligned if figures else []:

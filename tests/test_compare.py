@@ -9,6 +9,8 @@ import pytest
 
 from lcverify import compare as cmp
 from lcverify.cli import main
+from lcverify.errors import SettingError
+from lcverify.results_format import ResultsError
 from lcverify.runs import Cost, Run, read_run
 
 
@@ -133,3 +135,20 @@ def test_a_value_missing_in_one_table_is_a_difference(runs, tmp_path, capsys):
     beyond = [r for r in _json_lines(capsys) if not r["within"]]
     assert [(r["table"], r["observable"], r["max_abs"]) for r in beyond] == [("convergence", "error", None)]
     assert beyond[0]["worst_at"].startswith(" ".join(table.loc[0, ["case", "field", "norm"]]))
+
+
+def test_from_time_leaves_out_an_initial_layer_and_says_so(tmp_path):
+    """Two runs that differ only before t = 0.5 (by 10 %, beyond D's 3 % band): beyond their
+    band over the whole overlap, within it from --from-time 0.5 on; the report names the start."""
+    t = np.linspace(0.0, 4.0, 17)
+    early = np.where(t < 0.5, 1.1, 1.0)
+    a = _series(tmp_path, "a", t, 0.05 * np.exp(-t / 2))
+    b = _series(tmp_path, "b", t, 0.05 * np.exp(-t / 2) * early)
+    out = tmp_path / "c"
+    assert main(["compare", str(a), str(b), "--out", str(out), "--no-figures"]) == 1
+    assert main(["compare", str(a), str(b), "--out", str(out), "--no-figures", "--from-time", "0.5"]) == 0
+    assert "compared from t = 0.5 on" in (out / "compare.md").read_text()
+    with pytest.raises(SettingError, match="from-time"):
+        cmp.compare([str(a), str(b)], t_from=float("nan"))
+    with pytest.raises(ResultsError, match="do not overlap"):
+        cmp.compare([str(a), str(b)], t_from=5.0)
