@@ -40,3 +40,10 @@ class Terms:
 
     def with_(self, **changes) -> Terms:
         return replace(self, **changes)
+
+    def material_coefficients(self, c):
+        """(c_rho, c_eta): the coefficients eqs. (17) and (18) see. With a contrast switched off,
+        the drop phase takes the host's density (rho_n = rho_i) or viscosity (eta_n = eta_i)."""
+        c_rho = c if self.density_contrast else c.with_(rho_n=c.rho_i)
+        c_eta = c if self.viscosity_contrast else c.with_(eta_n=c.eta_i)
+        return c_rho, c_eta

@@ -72,8 +72,7 @@ def residual(U, U1, U2, tests, c, terms, geometry, dt, a, srcs):
     steps, a the BDF weights (a0 U + a1 U1 + a2 U2)/dt as Constants, srcs the sources."""
     tm, geo = terms, geometry
     x = ufl.SpatialCoordinate(U.function_space.mesh)
-    c_rho = c if tm.density_contrast else c.with_(rho_n=c.rho_i)
-    c_eta = c if tm.viscosity_contrast else c.with_(eta_n=c.eta_i)
+    c_rho, c_eta = tm.material_coefficients(c)
     v, pr, phi, mu = ufl.split(U)
     v1, _, phi1, _ = ufl.split(U1)
     v2, _, phi2, _ = ufl.split(U2)
@@ -112,20 +111,6 @@ def mixed_space(domain):
     P2 = ufl.FiniteElement("CG", cell, 2)
     element = ufl.MixedElement([ufl.VectorElement("CG", cell, 2), ufl.FiniteElement("CG", cell, 1), P2, P2])
     return fem.FunctionSpace(domain, element)
-
-
-def newton_solver(comm, F, U, bcs, rtol=1e-10, atol=1e-12, max_it=25):
-    """PETSc-side Newton with the UFL Jacobian and MUMPS."""
-    from dolfinx.fem.petsc import NonlinearProblem
-    from dolfinx.nls.petsc import NewtonSolver
-
-    newton = NewtonSolver(comm, NonlinearProblem(F, U, bcs=bcs, J=ufl.derivative(F, U)))
-    newton.rtol, newton.atol, newton.max_it = rtol, atol, max_it
-    ksp = newton.krylov_solver
-    ksp.setType("preonly")
-    ksp.getPC().setType("lu")
-    ksp.getPC().setFactorSolverType("mumps")
-    return newton
 
 
 class _Exact:
@@ -243,7 +228,7 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     exact = _Exact(p, W, x, t)
     bcs, update = _boundary_conditions(p, exact, domain)
 
-    newton = newton_solver(comm, F, U, bcs)
+    newton = compat.newton_solver(comm, F, U, bcs)
 
     times = [p.t0 + k * p.dt for k in range(order)]
     if order == 2:

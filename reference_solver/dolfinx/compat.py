@@ -28,14 +28,26 @@ def rectangle(comm, domain, n: int):
 def mesh_from(comm, points, cells):
     """A P1 triangle mesh from (n, 2) points and (m, 3) cells given on rank 0 (e.g. a scikit-fem
     mesh's p.T and t.T), distributed by dolfinx."""
-    import ufl as _ufl
-
     if comm.rank != 0:
         points, cells = np.empty((0, 2)), np.empty((0, 3), dtype=np.int64)
-    element = _ufl.VectorElement("Lagrange", "triangle", 1)
+    element = ufl.VectorElement("Lagrange", "triangle", 1)
     return dmesh.create_mesh(
-        comm, np.asarray(cells, dtype=np.int64), np.asarray(points, dtype=float), _ufl.Mesh(element)
+        comm, np.asarray(cells, dtype=np.int64), np.asarray(points, dtype=float), ufl.Mesh(element)
     )
+
+
+def nodes_on_axis(space, values, along: int, comm, upper: float = np.inf):
+    """(s, values) at the nodes of ``space`` on the line x_{1-along} = 0 with x_along <= upper,
+    gathered from every rank and sorted by s = x_along. ``values``: one entry (or row, for a
+    blocked space) per local node; returned as one row per node."""
+    coords = space.tabulate_dof_coordinates()[:, :2]  # one row per node of a blocked space
+    owned = space.dofmap.index_map.size_local
+    values = np.asarray(values).reshape(coords.shape[0], -1)
+    on_line = np.abs(coords[:owned, 1 - along]) < 1e-12
+    sel = np.nonzero(on_line & (coords[:owned, along] <= upper + 1e-9))[0]
+    gathered = np.vstack(comm.allgather(np.column_stack([coords[sel, along], values[sel]])))
+    gathered = gathered[np.argsort(gathered[:, 0])]
+    return gathered[:, 0], gathered[:, 1:]
 
 
 def boundary_dofs(V, marker):
@@ -56,6 +68,21 @@ def linear_problem(a, L, bcs):
 
     options = {"ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": "mumps"}
     return LinearProblem(a, L, bcs=bcs, petsc_options=options)
+
+
+def newton_solver(comm, F, U, bcs, rtol=1e-10, atol=1e-12, max_it=25):
+    """PETSc-side Newton (dolfinx.nls.petsc since 0.5) with the UFL Jacobian and MUMPS at every
+    iteration."""
+    from dolfinx.fem.petsc import NonlinearProblem
+    from dolfinx.nls.petsc import NewtonSolver
+
+    newton = NewtonSolver(comm, NonlinearProblem(F, U, bcs=bcs, J=ufl.derivative(F, U)))
+    newton.rtol, newton.atol, newton.max_it = rtol, atol, max_it
+    ksp = newton.krylov_solver
+    ksp.setType("preonly")
+    ksp.getPC().setType("lu")
+    ksp.getPC().setFactorSolverType("mumps")
+    return newton
 
 
 def as_ufl(fn, x, t):

@@ -34,30 +34,13 @@ from petsc4py import PETSc
 
 from lcverify import model as m
 from lcverify.model import tensor as T
-from lcverify.model.terms import Terms
 from lcverify.protocol import RetractionProblem
 from reference_solver.dolfinx import chns, compat
 from reference_solver.skfem import bdf
 from reference_solver.skfem import drop as reference
+from reference_solver.skfem.kinematics import whole_domain_copies
 
 DT0, DT_MAX = 0.02, 0.125  # dt_max 0.25 left 2.06 % in the axisymmetric energy budget (docs/dolfinx.md)
-
-
-def _terms(p: RetractionProblem) -> Terms:
-    """The reference's switches for this problem (inertia only with Re > 0, etc.)."""
-    return Terms.only(
-        "advect_phi",
-        "korteweg",
-        "viscosity_contrast",
-        *(("inertia",) if p.reynolds > 0 else ()),
-        *(("density_contrast",) if p.density_ratio != 1.0 else ()),
-    )
-
-
-def _axes(p: RetractionProblem):
-    ratio = (1 + p.D0) / (1 - p.D0)
-    a = 1.0 / math.sqrt(ratio) if p.geometry == "planar" else ratio ** (-1.0 / 3.0)
-    return a, ratio * a
 
 
 def _boundary_conditions(W, domain, L):
@@ -81,7 +64,7 @@ def _boundary_conditions(W, domain, L):
 
 def _initial_state(U, p: RetractionProblem, c, weight):
     """phi: the reference's ellipse; mu: the L2 projection of lambda(-lap phi) + f'(phi)."""
-    a, b = _axes(p)
+    a, b = reference.initial_axes(p)
     W = U.function_space
     phi0 = reference.ellipse_phi(a, b, p.cahn)
     space_phi, dofs_phi = W.sub(2).collapse()
@@ -100,17 +83,6 @@ def _initial_state(U, p: RetractionProblem, c, weight):
     mu = compat.linear_problem(lhs, rhs, []).solve()
     U.x.array[np.asarray(dofs_mu)] = mu.x.array
     U.x.scatter_forward()
-
-
-def _axis_profile(space, values, along: int, comm):
-    """(s, f) along the symmetry axis x_{1-along} = 0: the P2 nodes there, gathered and sorted."""
-    coords = space.tabulate_dof_coordinates()[:, :2]
-    owned = space.dofmap.index_map.size_local
-    sel = np.nonzero(np.abs(coords[:owned, 1 - along]) < 1e-12)[0]
-    local = np.column_stack([coords[sel, along], values[sel]])
-    gathered = np.vstack(comm.allgather(local))
-    gathered = gathered[np.argsort(gathered[:, 0])]
-    return gathered[:, 0], gathered[:, 1]
 
 
 def axis_crossing(s, f) -> float:
@@ -138,8 +110,7 @@ class _Observer:
         v, _, phi, mu = ufl.split(U)
         x = ufl.SpatialCoordinate(W.mesh)
         dx = ufl.Measure("dx", domain=W.mesh, metadata={"quadrature_degree": 8})
-        c_rho = c if terms.density_contrast else c.with_(rho_n=c.rho_i)
-        c_eta = c if terms.viscosity_contrast else c.with_(eta_n=c.eta_i)
+        c_rho, c_eta = terms.material_coefficients(c)
         grad_phi = [phi.dx(0), phi.dx(1), 0.0]
         G = chns.gradient(v, p.geometry, x[0])
         D = m.rate_of_strain(G)
@@ -169,8 +140,8 @@ class _Observer:
         }
         phi = self.U.x.array[self.dofs_phi]
         owned = self.space_phi.dofmap.index_map.size_local
-        a = axis_crossing(*_axis_profile(self.space_phi, phi, 0, self.comm))
-        b = axis_crossing(*_axis_profile(self.space_phi, phi, 1, self.comm))
+        a = axis_crossing(*self._axis(phi, 0))
+        b = axis_crossing(*self._axis(phi, 1))
         finite = self.comm.allreduce(bool(np.all(np.isfinite(self.U.x.array))), op=MPI.LAND)
         row = {
             "t": t,
@@ -194,6 +165,10 @@ class _Observer:
         row["dissipation"] = row["diss_CH"] + row["diss_visc"]
         return row
 
+    def _axis(self, phi, along: int):
+        s, values = compat.nodes_on_axis(self.space_phi, phi, along, self.comm)
+        return s, values[:, 0]
+
     def _sum(self, form) -> float:
         return self.comm.allreduce(fem.assemble_scalar(form), op=MPI.SUM)
 
@@ -205,7 +180,7 @@ def solve_retraction(p: RetractionProblem, progress=None, checkpoint=None, dt0=D
     if not 0 <= p.D0 < 0.5:
         raise ValueError(f"D0 = {p.D0!r} must be in [0, 0.5)")
     comm = MPI.COMM_WORLD
-    a, b = _axes(p)
+    a, b = reference.initial_axes(p)
     skm = reference.drop_mesh(p, a, b, reference.DropOptions()) if comm.rank == 0 else None
     domain = compat.mesh_from(
         comm, skm.p.T if skm is not None else None, skm.t.T if skm is not None else None
@@ -213,7 +188,7 @@ def solve_retraction(p: RetractionProblem, progress=None, checkpoint=None, dt0=D
     W = chns.mixed_space(domain)
     U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
     c = reference.retraction_coefficients(p)
-    terms = _terms(p)
+    terms = reference.retraction_terms(p)
     x = ufl.SpatialCoordinate(domain)
     weight = 2 * math.pi * x[0] if p.geometry == "axisymmetric" else 1.0
     dt = fem.Constant(domain, PETSc.ScalarType(dt0))
@@ -221,9 +196,9 @@ def solve_retraction(p: RetractionProblem, progress=None, checkpoint=None, dt0=D
     zero = {"v": [0.0, 0.0], "p": 0.0, "phi": 0.0, "mu": 0.0}
     F = chns.residual(U, U1, U2, ufl.TestFunctions(W), c, terms, p.geometry, dt, a_bdf, zero)
     bcs = _boundary_conditions(W, domain, p.domain_half)
-    newton = chns.newton_solver(comm, F, U, bcs, rtol=1e-9, atol=1e-12)
+    newton = compat.newton_solver(comm, F, U, bcs, rtol=1e-9, atol=1e-12)
     _initial_state(U1, p, c, weight)
-    observe = _Observer(U1, p, c, terms, weight, 4.0 if p.geometry == "planar" else 2.0)
+    observe = _Observer(U1, p, c, terms, weight, whole_domain_copies(p.geometry))
     rows = [observe(0.0)]
     observe.U = U
     t, step, prev_dt, iterations = 0.0, dt0, None, 0

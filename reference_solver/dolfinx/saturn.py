@@ -80,7 +80,6 @@ def solve(p: SaturnProblem, progress=None) -> SaturnResult:
         F = F + c.Gamma * p.W_s * _robin(q, psi, Qs) * 2 * np.pi * r * ds_sphere
         dev = T.sub(Q, Qs)
         surface = 0.5 * p.W_s * T.ddot(dev, dev) * 2 * np.pi * r * ds_sphere
-    J = ufl.derivative(F, q)
 
     # initial guess and boundary values, as the reference implementation
     def guess(X):
@@ -90,18 +89,11 @@ def solve(p: SaturnProblem, progress=None) -> SaturnResult:
 
     q.interpolate(guess)
     bcs = _boundary_conditions(V, domain, p, c.q_e)
-    from dolfinx.fem.petsc import NonlinearProblem, set_bc
-    from dolfinx.nls.petsc import NewtonSolver
+    from dolfinx.fem.petsc import set_bc
 
     set_bc(q.vector, bcs)  # the guess with the boundary values, as the reference does
     q.x.scatter_forward()
-    problem = NonlinearProblem(F, q, bcs=bcs, J=J)
-    newton = NewtonSolver(comm, problem)
-    newton.rtol, newton.atol, newton.max_it = 1e-10, 1e-11, 12
-    ksp = newton.krylov_solver
-    ksp.setType("preonly")
-    ksp.getPC().setType("lu")
-    ksp.getPC().setFactorSolverType("mumps")
+    newton = compat.newton_solver(comm, F, q, bcs, rtol=1e-10, atol=1e-11, max_it=12)
     F0 = _energy(Q, GQ, c, domain) + _surface_energy(surface)
     steps, iterations, change, dt_value = 0, 0, np.inf, 1e-3
     while steps < 200:
@@ -233,15 +225,8 @@ def _energy(Q, GQ, c, domain) -> float:
 def _equator_profile(V, q, comm, r_max=3.0):
     """Q_rr, Q_zz, Q_thth at the P2 nodes on z = 0 (1 <= r <= r_max), gathered on every rank and
     sampled along each edge by its quadratic (vertex, midpoint, vertex) interpolant."""
-    coords = V.tabulate_dof_coordinates()[:, :2]  # one row per node: the space is blocked by 3
-    owned = V.dofmap.index_map.size_local
-    sel = np.nonzero((np.abs(coords[:owned, 1]) < 1e-12) & (coords[:owned, 0] <= r_max + 1e-9))[0]
-    values = q.x.array.reshape(-1, 3)[sel]
-    local = np.column_stack([coords[sel, 0], values])
-    gathered = np.vstack(comm.allgather(local))
-    gathered = gathered[np.argsort(gathered[:, 0])]
-    r_nodes = gathered[:, 0]
-    Qrr, _, Qzz = reduced.frame_components([gathered[:, 1], gathered[:, 2], gathered[:, 3]], AXI)
+    r_nodes, values = compat.nodes_on_axis(V, q.x.array, 0, comm, upper=r_max)
+    Qrr, _, Qzz = reduced.frame_components([values[:, 0], values[:, 1], values[:, 2]], AXI)
     r, out_rr, out_zz = [], [], []
     for i in range(0, len(r_nodes) - 2, 2):  # edges: (vertex, midpoint, vertex)
         rs = np.linspace(r_nodes[i], r_nodes[i + 2], 41)[:-1]

@@ -72,8 +72,7 @@ class CHNS:
         self.drho = (m.density(1.0, c) - m.density(-1.0, c)) / 2.0
         if not terms.density_contrast:
             self.drho = 0.0
-        self.c_rho = c if terms.density_contrast else c.with_(rho_n=c.rho_i)
-        self.c_eta = c if terms.viscosity_contrast else c.with_(eta_n=c.eta_i)
+        self.c_rho, self.c_eta = terms.material_coefficients(c)
         self._build_forms()
 
     # --- state at quadrature points --------------------------------------------------------

@@ -128,6 +128,26 @@ def retraction_coefficients(p: RetractionProblem):
     )
 
 
+def retraction_terms(p: RetractionProblem) -> Terms:
+    """The CHNS terms a retraction needs: inertia only with Re > 0, the density contrast only
+    with a density ratio other than 1."""
+    return Terms.only(
+        "advect_phi",
+        "korteweg",
+        "viscosity_contrast",
+        *(("inertia",) if p.reynolds > 0 else ()),
+        *(("density_contrast",) if p.density_ratio != 1.0 else ()),
+    )
+
+
+def initial_axes(p: RetractionProblem) -> tuple[float, float]:
+    """(a, b): the semi-axes of the initial drop, b/a = (1 + D0)/(1 - D0), with the area
+    (planar, a b = 1) or the volume (axisymmetric, a^2 b = 1) of the unit drop."""
+    ratio = (1 + p.D0) / (1 - p.D0)
+    a = 1.0 / math.sqrt(ratio) if p.geometry == K.PLANAR else ratio ** (-1.0 / 3.0)
+    return a, ratio * a
+
+
 @dataclass(frozen=True)
 class DropOptions:
     """How the reference solver discretises a drop problem (not part of the problem itself).
@@ -183,23 +203,12 @@ def solve_retraction(
     options = options or DropOptions()
     if not 0 <= p.D0 < 0.5:
         raise ValueError(f"D0 = {p.D0!r} must be in [0, 0.5)")
-    ratio = (1 + p.D0) / (1 - p.D0)  # b/a
-    if p.geometry == K.PLANAR:
-        a = 1.0 / math.sqrt(ratio)
-    else:
-        a = ratio ** (-1.0 / 3.0)
-    b = ratio * a
+    a, b = initial_axes(p)
     checkpoint = fingerprinted(checkpoint, repr(p) + repr(options))
     mesh = drop_mesh(p, a, b, options)
     S = Spaces(mesh, ("v", "p", "phi", "mu"), intorder=options.intorder)
     c = retraction_coefficients(p)
-    terms = Terms.only(
-        "advect_phi",
-        "korteweg",
-        "viscosity_contrast",
-        *(("inertia",) if p.reynolds > 0 else ()),
-        *(("density_contrast",) if p.density_ratio != 1.0 else ()),
-    )
+    terms = retraction_terms(p)
     system = CHNS(S, c, p.geometry, terms)
     phi0 = ellipse_phi(a, b, p.cahn)
     x0 = np.zeros(S.N)
@@ -213,7 +222,7 @@ def solve_retraction(
     rows = []
     bphi = S.bases["phi"]
     stats = StepStats()
-    copies = 4.0 if p.geometry == K.PLANAR else 2.0  # the whole drop: 4 quarters, 2 halves
+    copies = K.whole_domain_copies(p.geometry)
 
     def record(t, x):
         ph = S.split(x)["phi"]
@@ -361,4 +370,4 @@ def _drop_volume(basis, phi_vec, geometry):
         return 0.5 * (1.0 - w["ph"]) * K.weight(geometry, w.x)
 
     quarter = inside.assemble(basis, ph=basis.interpolate(phi_vec))
-    return 4.0 * quarter if geometry == K.PLANAR else 2.0 * quarter
+    return K.whole_domain_copies(geometry) * quarter

@@ -90,10 +90,7 @@ class FullModel:
         self.sources = sources or {}
         self.prescribed = prescribed or {}
         self.phi_constant = phi_constant
-        self.c_rho = coefficients if terms.density_contrast else coefficients.with_(rho_n=coefficients.rho_i)
-        self.c_eta = (
-            coefficients if terms.viscosity_contrast else coefficients.with_(eta_n=coefficients.eta_i)
-        )
+        self.c_rho, self.c_eta = terms.material_coefficients(coefficients)
         self.c_anchor = coefficients if terms.anchoring_field else coefficients.with_(W=0.0)
         self.system = PointwiseSystem(
             self.S, self.densities, weight=K.weight(geometry, self.S.x), value_only=VALUE_ONLY

@@ -23,6 +23,16 @@ def weight(geometry: str, x):
     raise ValueError(f"geometry must be {PLANAR!r} or {AXISYMMETRIC!r}, got {geometry!r}")
 
 
+def whole_domain_copies(geometry: str) -> float:
+    """The whole domain over a computed quarter: 4 planar quarters, or 2 axisymmetric halves
+    (the meridional quarter with the 2 pi r weight is the half space z > 0)."""
+    if geometry == PLANAR:
+        return 4.0
+    if geometry == AXISYMMETRIC:
+        return 2.0
+    raise ValueError(f"geometry must be {PLANAR!r} or {AXISYMMETRIC!r}, got {geometry!r}")
+
+
 def velocity_gradient(value, grad, geometry, x):
     """3x3 G[i][j] = d_i v_j from a 2-component field (value[k], grad[k][l] = d_l v_k)."""
     du_d0 = [grad[0][0], grad[1][0]]

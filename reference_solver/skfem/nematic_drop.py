@@ -277,7 +277,7 @@ class DropSolver:
 
     def copies(self) -> float:
         """The whole domain over the computed one: 4 quarters (planar), 2 halves (axisymmetric)."""
-        return 4.0 if self.geo == reduced.PLANAR else 2.0
+        return K.whole_domain_copies(self.geo)
 
     def energies(self, x) -> dict:
         """F_m, F_LdG, F_e, F_a, F of eq. (29), F_kin, E = F + F_kin and the dissipation rates
