@@ -141,6 +141,16 @@ def test_periodic_system_has_the_exact_jacobian_and_ties_the_seam():
     y = x.copy()
     y[slaves[0]] += 0.25
     assert wrapped.residual(y)[slaves[0]] == pytest.approx(0.25)
+    # one implicit step from a state that is not periodic: Newton returns a periodic one whose
+    # master rows, tested with the whole hat across the seam, are in equilibrium
+    from reference_solver.skfem.newton import newton
+
+    start = 0.1 * rng.standard_normal(S.N)
+    step, _ = newton(wrapped.residual, wrapped.jacobian, start, np.array([], dtype=int))
+    np.testing.assert_allclose(step[slaves], step[masters], atol=1e-12)
+    seam = system.residual(step)
+    assert np.max(np.abs(seam[masters] + seam[slaves])) < 1e-9
+    assert np.max(np.abs(seam[slaves])) > 1e-6  # each half hat alone is not: the seam couples
 
 
 def test_periodic_box_matches_the_walled_one_when_the_walls_are_far():
