@@ -160,7 +160,7 @@ def cmd_sweep(args) -> int:
 def cmd_report(args) -> int:
     from lcverify.report import write_report
 
-    names = args.scenes or scenes.names()
+    names = args.scenes or scenes.quick_names()
     summary = write_report(
         args.out, names, level=args.level, progress=_progress(args.quiet), reuse=args.reuse, jobs=args.jobs
     )
@@ -228,7 +228,9 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("report", help="run the quick suite and write the Markdown report")
     r.add_argument("--out", default="reports")
     r.add_argument("--level", type=int, default=None)
-    r.add_argument("--scenes", nargs="*")
+    r.add_argument(
+        "--scenes", nargs="*", help="these scenes (default: the quick suite, every scene but the long sweeps)"
+    )
     r.add_argument("--quiet", action="store_true")
     r.add_argument(
         "--reuse",

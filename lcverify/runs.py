@@ -59,10 +59,16 @@ class Run:
     code: dict = field(default_factory=dict)
     units: str = rf.UNITS[0]
     snapshots: list = field(default_factory=list)
+    #: fields still in memory, ``{name: (t, meshio.Mesh)}``: :meth:`write` puts each in
+    #: ``fields/NAME.vtu`` and lists it in ``snapshots``
+    fields: dict = field(default_factory=dict, repr=False, compare=False)
 
     def write(self, out_dir: str | Path) -> Path:
         out = Path(out_dir)
         (out / "tables").mkdir(parents=True, exist_ok=True)
+        for name, (t, mesh) in self.fields.items():
+            self.snapshots.append({"t": float(t), "file": write_field(out, name, mesh)})
+        self.fields = {}
         atomic_write(out / "observables.csv", self.observables.to_csv(index=False))
         for name, table in self.tables.items():
             atomic_write(out / "tables" / f"{name}.csv", table.to_csv(index=False))
@@ -82,6 +88,16 @@ class Run:
             meta["snapshots"] = _jsonable(self.snapshots)
         atomic_write(out / "run.json", json.dumps(meta, indent=2, sort_keys=True) + "\n")
         return out
+
+
+def write_field(out: Path, name: str, mesh) -> str:
+    """Write ``mesh`` (a meshio.Mesh) to OUT/fields/NAME.vtu, atomically; its path in OUT."""
+    rel = f"fields/{name}.vtu"
+    (out / "fields").mkdir(exist_ok=True)
+    tmp = out / "fields" / f".{name}.tmp.vtu"
+    mesh.write(tmp, file_format="vtu")
+    os.replace(tmp, out / rel)
+    return rel
 
 
 def read_run(run_dir: str | Path) -> Run:

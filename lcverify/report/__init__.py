@@ -66,8 +66,8 @@ def scene_status(scene, verdicts) -> str:
 def _fresh(stored: Path) -> None:
     """Remove a scene's checkpoints: the report runs every scene from its start, so that a state
     saved by an older version of the code is never resumed (checkpoints name the problem, not
-    the code)."""
-    for old in Path(stored).glob("checkpoint-*.npz"):
+    the code); and its field snapshots, so that none of an older run is left beside the new one."""
+    for old in [*Path(stored).glob("checkpoint-*.npz"), *Path(stored).glob("fields/*.vtu")]:
         old.unlink()
 
 

@@ -15,6 +15,7 @@ from lcverify.scenes.mms_scalar import SCENES as MMS_SCALAR_SCENES
 from lcverify.scenes.retraction import SCENES as RETRACTION_SCENES
 from lcverify.scenes.saturn_ring import SCENES as SATURN_SCENES
 from lcverify.scenes.seed_cases import SCENES as SEED_CASE_SCENES
+from lcverify.scenes.seed_fig5 import SCENES as SEED_FIG5_SCENES
 from lcverify.scenes.static_drop import SCENES as STATIC_DROP_SCENES
 
 _SCENES: dict[str, Scene] = {}
@@ -37,6 +38,12 @@ def names() -> list[str]:
     return sorted(_SCENES)
 
 
+def quick_names() -> list[str]:
+    """The scenes of the quick suite (``make verify``): all but those marked ``quick = False``,
+    long sweeps whose stored runs the report still lists (``lcverify report --scenes NAME``)."""
+    return [n for n in names() if getattr(_SCENES[n], "quick", True)]
+
+
 register(AnchoringMappings())
 for _scene in (
     MMS_SCALAR_SCENES
@@ -47,6 +54,7 @@ for _scene in (
     + SATURN_SCENES
     + DEFECT_SCENES
     + SEED_CASE_SCENES
+    + SEED_FIG5_SCENES
     + ENERGY_SCENES
     + HARD_SCENES
     + HARD_DROP_SCENES

@@ -83,6 +83,7 @@ Cost at level 0 on 2 shared cores: 3-9 min (nematic run 64 010 unknowns, N/N run
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -138,6 +139,9 @@ AXIS_NAMES = {"planar": ("x", "y"), "axisymmetric": ("r", "z")}
 #: the surface, the small central ring) are reported, not judged: a loop around a surface defect
 #: leaves the nematic.
 WINDING = {1: 0.5, 2: -0.5, 3: 0.5, 4: -0.5, 8: -0.5}
+#: field snapshots of every nematic run, the stages of Fig. 2: the initial alignment, the
+#: retraction under way (cores nucleate at t ~ 2-4 in Cases 1-8), and the end state (Fig. 3)
+SNAPSHOT_TIMES = (0.0, 2.0, 5.0, math.inf)
 WINDING_TOL = 0.1
 
 
@@ -299,11 +303,15 @@ class SeedCase(Scene):
         self.check_level(level)
         solve = load(settings["solver"])
         p = self.problem(level, settings)
-        cost = Cost()
+        cost, fields = Cost(), {}
         with Timer(cost):
-            table, c = solve(p, progress=progress, **_checkpoint(workdir, f"{self.name}"))
+            table, c = solve(
+                p, progress=progress, **_checkpoint(workdir, f"{self.name}"), **snapshot_kwargs(solve, fields)
+            )
             base, cb = self.baseline(level, settings, p, progress)
-        return self.assemble(level, settings, p, table, c, base, cb, cost)
+        run = self.assemble(level, settings, p, table, c, base, cb, cost)
+        run.fields = fields
+        return run
 
     def baseline(self, level, settings, p, progress=None):
         """The N/N run of Fig. 9: (table, cost) of the chosen baseline solver."""
@@ -501,13 +509,48 @@ class SeedCase(Scene):
         )
         return (
             f"## D(t), energies, d_s\n\n![case](figures/{path.name})\n\n"
+            + self.fields_section(run, out_dir)
             + budget
             + markdown_table(pd.DataFrame(obs.iloc[::step]))
+        )
+
+    def fields_section(self, run, out_dir) -> str:
+        """The snapshots in the grey scale of Figs. 2 and 3 (none if the run wrote none)."""
+        from lcverify.report.fields import drop_snapshot_figure
+
+        path = drop_snapshot_figure(
+            Path(out_dir) / "data" / run.scene,
+            run.snapshots,
+            run.tables.get("cores"),
+            Path(out_dir),
+            self.name,
+            float(run.parameters.get("q_e", 1.0)),
+            AXIS_NAMES[self.geometry],
+        )
+        if path is None:
+            return ""
+        return (
+            "## The drop and its defects (Figs. 2, 3)\n\n"
+            "Grey: (1 - phi) q / 2 (black: isotropic or a core, white: q = q_e); black curve: phi = 0; "
+            "green: the defect cores found (the nearest two to the interface); blue: the director. "
+            "The computed quarter is mirrored about both symmetry lines.\n\n"
+            f"![fields](figures/{path.name})\n\n"
         )
 
 
 #: the energy budget is reported after the initial layer (mu and H start at zero)
 BUDGET_FROM = 1.0
+
+
+def snapshot_kwargs(solve, fields: dict, times=SNAPSHOT_TIMES) -> dict:
+    """The snapshot keywords (``snapshot_times``, ``fields_out``) for a solver that takes them,
+    as the reference solver does; none for one that does not (its runs have no pictures)."""
+    import inspect
+
+    accepted = inspect.signature(solve).parameters
+    if "snapshot_times" in accepted and "fields_out" in accepted:
+        return {"snapshot_times": times, "fields_out": fields}
+    return {}
 
 
 def _budget(table) -> float:

@@ -96,7 +96,7 @@ import skfem
 from lcverify import model as m
 from lcverify.model.terms import Terms
 from lcverify.protocol import NematicDropProblem
-from reference_solver.skfem import energy, linalg, reduced
+from reference_solver.skfem import energy, linalg, reduced, snapshots
 from reference_solver.skfem import kinematics as K
 from reference_solver.skfem.drop import axis_crossing, ellipse_phi, graded_coordinates
 from reference_solver.skfem.full_model import AXIS_ZERO, DYNAMIC, H_WITH_Q, FullModel
@@ -324,8 +324,7 @@ class DropSolver:
         shape = X.shape
         phi = (P @ parts["phi"]).reshape(shape)
         q = [(P @ parts[f"q{k}"]).reshape(shape) for k in range(3)]
-        Q = reduced.tensor(q, (0.0 * phi,) * 3, (0.0 * phi,) * 3, self.geo, X + 1e-12)[0]
-        order = np.sqrt(1.5 * sum(Q[i][j] * Q[i][j] for i in range(3) for j in range(3)))
+        order = snapshots.scalar_order(snapshots.tensor_at(self.geo, q, X))
         low = (order <= CORE_Q) & (phi < CORE_PHASE)
         labels, count = ndimage.label(low)
         if count == 0:
@@ -380,8 +379,7 @@ class DropSolver:
         pts = np.vstack([np.abs(px), np.abs(py)])
         parts = self.S.split(x)
         q = [self.S.bases[f"q{k}"].probes(pts) @ parts[f"q{k}"] for k in range(3)]
-        zero = (0.0 * q[0],) * 3
-        Q = reduced.tensor(q, zero, zero, self.geo, pts[0] + 1e-12)[0]
+        Q = snapshots.tensor_at(self.geo, q, pts[0])
         q01 = np.where(flip, -Q[0][1], Q[0][1])
         theta = 0.5 * np.arctan2(2.0 * q01, Q[0][0] - Q[1][1])
         step = np.diff(np.append(theta, theta[0]))
@@ -406,8 +404,14 @@ def solve(
     checkpoint_every=10,
     intorder: int = 4,
     extra_observables=None,
+    snapshot_times=(),
+    fields_out=None,
 ):
     """(observables table, cost dict) of a nematic (or, ``newtonian``, N/N) drop retraction.
+
+    ``snapshot_times``: at the first accepted step at or after each of these times (and at
+    t_end for ``math.inf``), the state's fields (:mod:`snapshots`) go into the dict
+    ``fields_out`` as ``{"t<time>": (t, meshio.Mesh)}``; a nematic run only.
 
     ``extra_observables(solver, x)``: a dict of more columns for each row (the DropSolver and the
     state of that step). A :class:`~reference_solver.skfem.stepper.StepFailure` propagates with
@@ -421,19 +425,25 @@ def solve(
         kind = "N/N" if p.newtonian else f"{p.drop} drop, {p.anchoring} anchoring"
         progress(f"{p.geometry} {kind}: eps {p.cahn():g}, {S.N} DOFs, {ds.mesh.nelements} cells")
     rows = []
+    wanted = sorted(min(float(s), p.t_end) for s in snapshot_times) if ds.nematic else []
+    states = []  # (t, state as a list): JSON-able, so that a checkpoint keeps them
 
     def record(t, x):
         row = ds.observe(t, x)
         if extra_observables is not None:
             row.update(extra_observables(ds, x))
         rows.append(row)
+        while len(states) < len(wanted) and t >= wanted[len(states)] * (1.0 - 1e-9):
+            states.append((t, x.tolist()))
 
     def payload(saved=None):
         if saved is not None:
-            rows[:] = saved
-        return rows
+            rows[:] = saved["rows"]
+            states[:] = [tuple(s) for s in saved["states"]]
+        return {"rows": rows, "states": states}
 
-    checkpoint = fingerprinted(checkpoint, repr(p) + f"intorder={intorder}")
+    # the snapshot times are in the key: the payload (rows and snapshot states) depends on them
+    checkpoint = fingerprinted(checkpoint, repr(p) + f"intorder={intorder} snapshots={wanted}")
     try:
         stats = integrate(
             ds.system,
@@ -460,6 +470,9 @@ def solve(
         exc.table = pd.DataFrame(rows)
         raise
     table = pd.DataFrame(rows)
+    if fields_out is not None:
+        for t, x in states:
+            fields_out[f"t{t:.4g}"] = (t, snapshots.field_mesh(S, ds.geo, np.asarray(x), p.fine_extent))
     cost = {
         "dofs": S.N,
         "cells": ds.mesh.nelements,
