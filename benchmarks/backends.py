@@ -4,10 +4,12 @@ mpirun -n 1 and -n 2.
 
     .venv/bin/python benchmarks/backends.py saturn [a/ell_c] [cells per ell_c]
     .venv/bin/python benchmarks/backends.py chns [cells per side ...]
+    .venv/bin/python benchmarks/backends.py q [cells per side ...]
 
 ``saturn``: the Saturn ring (default a/ell_c 10, 2 cells per ell_c). ``chns``: one BDF1 step of
 the all-terms Cahn-Hilliard-Navier-Stokes MMS problem of mms-chns-axi (default 16 32 64 cells
-per side), with its v L2 error, and the seconds per Newton iteration (scikit-fem keeps its
+per side), with its v L2 error; ``q``: the same for mms-q-axi (Q alone, phi and v prescribed),
+with its Q L2 error; and the seconds per Newton iteration (scikit-fem keeps its
 factorised Jacobian across iterations, dolfinx refactorises at each).
 
 Needs .venv (scikit-fem with PARDISO) and .venv-dolfinx (`make dolfinx`). Each case runs in
@@ -44,18 +46,20 @@ if rank == 0:
     print(f"RESULT r_ring={{r.r_ring:.7f}} F={{r.F:.7f}} dofs={{r.dofs}} steps={{r.steps}}"
           f" newton={{r.newton_iterations}} solve_s={{r.wall_seconds:.2f}}")
 """,
-    "chns": HEADER
-    + """
+}
+MMS = """
 from lcverify.scenes import get
 from reference_solver.{solver} import solve
-s = get("mms-chns-axi")
+s = get("{scene}")
 r = solve(s._problem(s.space_solution, "all", int(sys.argv[1]), "BDF1", 0.5, 0.5))
 if rank == 0:
-    print(f"RESULT v_L2={{r.errors[('v', 'L2')]:.6e}} dofs={{r.dofs}} newton={{r.newton_iterations}}"
-          f" solve_s={{r.wall_seconds:.2f}}")
-""",
-}
-SOLVERS = {"skfem": "skfem.mms_full", "dolfinx": "dolfinx.chns"}
+    print(f"RESULT {field}_L2={{r.errors[('{field}', 'L2')]:.6e}} dofs={{r.dofs}}"
+          f" newton={{r.newton_iterations}} solve_s={{r.wall_seconds:.2f}}")
+"""
+SCRIPTS["chns"] = HEADER + MMS.replace("{scene}", "mms-chns-axi").replace("{field}", "v")
+SCRIPTS["q"] = HEADER + MMS.replace("{scene}", "mms-q-axi").replace("{field}", "Q")
+#: the dolfinx module of each case (scikit-fem's is mms_full for both MMS cases)
+SOLVERS = {"saturn": "dolfinx.saturn", "chns": "dolfinx.chns", "q": "dolfinx.nematic"}
 
 
 def run(case, backend, args, mpi=0, cache=None) -> dict:
@@ -66,7 +70,8 @@ def run(case, backend, args, mpi=0, cache=None) -> dict:
     if mpi:
         env["OMP_NUM_THREADS"] = "1"
     with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
-        f.write(SCRIPTS[case].format(backend=backend, solver=SOLVERS[backend]))
+        solver = "skfem.mms_full" if backend == "skfem" else SOLVERS[case]
+        f.write(SCRIPTS[case].format(backend=backend, solver=solver))
     cmd = [python, f.name, *args]
     if mpi:
         cmd = ["mpirun", "-n", str(mpi), "--oversubscribe", *cmd]
@@ -107,8 +112,9 @@ def main(argv) -> None:
         args = rest[:2] if len(rest) >= 2 else ["10", "2"]
         table(f"Saturn ring a/ell_c = {args[0]}, {args[1]} cells per ell_c", compare(case, args))
         return
+    what = {"chns": "CHNS MMS (mms-chns-axi", "q": "Q MMS (mms-q-axi"}[case]
     for n in rest or ["16", "32", "64"]:
-        table(f"CHNS MMS (mms-chns-axi, all terms, one BDF1 step), {n} x {n} cells", compare(case, [n]))
+        table(f"{what}, all terms, one BDF1 step), {n} x {n} cells", compare(case, [n]))
 
 
 if __name__ == "__main__":

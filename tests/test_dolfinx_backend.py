@@ -262,3 +262,73 @@ def test_retraction_under_mpi_matches_serial(tmp_path):
     assert out[1][3] == out[2][3]
     for serial, parallel in zip(out[1][:3], out[2][:3]):
         assert float(parallel) == pytest.approx(float(serial), rel=1e-9)
+
+
+@pytest.mark.parametrize("scene", ["mms-q-planar", "mms-q-axi"])
+def test_nematic_order_agrees_with_skfem_term_by_term(scene):
+    """Eq. (11) for Q alone on dolfinx (its weak form built from the tensor map of both trial and
+    test components, UFL Jacobian, MUMPS) against scikit-fem on the same meshes and quadrature:
+    each term alone and BDF2 give the same errors to 1e-6 (measured: 3e-7 at most, the
+    thresholding included)."""
+    from lcverify.protocol import load
+
+    s = get(scene)
+    for config, scheme in (("base", "BDF1"), ("corotation", "BDF1"), ("threshold", "BDF1"), ("all", "BDF2")):
+        prob = s._problem(s.space_solution, config, 4, scheme, 0.25, 0.5)
+        d = load("reference_solver.dolfinx.nematic:solve")(prob)
+        k = load("reference_solver.skfem.mms_full:solve")(prob)
+        assert d.dofs == k.dofs and d.steps == k.steps
+        for key, value in k.errors.items():
+            assert d.errors[key] == pytest.approx(value, rel=1e-6), (config, key)
+
+
+def test_nematic_refuses_what_it_does_not_solve():
+    from lcverify.protocol import load
+
+    s = get("mms-full-planar")
+    with pytest.raises(ValueError, match="modules"):
+        load("reference_solver.dolfinx.nematic:solve")(
+            s._problem(s.space_solution, "all", 2, "BDF1", 0.5, 0.5)
+        )
+
+
+def test_piecewise_sources_become_ufl_conditionals():
+    """The thresholding's clip reaches the sources as a sympy Piecewise with Or conditions."""
+    import sympy as sp
+    import ufl
+    from dolfinx import mesh as dmesh
+    from mpi4py import MPI
+
+    from reference_solver.dolfinx import compat
+
+    s = sp.Symbol("s")
+    expr = sp.Piecewise((1.0, (s >= 0.75) | (s <= 0.25)), (s**2, True))
+    exact = 0.25 * 1.0 + (0.75**3 - 0.25**3) / 3 + 0.25 * 1.0  # int_0^1 of the piecewise in x
+    fine = dmesh.create_unit_square(MPI.COMM_WORLD, 64, 64)
+    u = compat.sympy_to_ufl(expr, {s: ufl.SpatialCoordinate(fine)[0]})
+    assert compat.assemble_scalar(u * ufl.dx(domain=fine)) == pytest.approx(exact, rel=1e-3)
+    with pytest.raises(TypeError, match="no UFL counterpart"):
+        compat.sympy_to_ufl(sp.gamma(s), {s: ufl.SpatialCoordinate(fine)[0]})
+
+
+Q_SCRIPT = """
+from mpi4py import MPI
+from lcverify.scenes import get
+from reference_solver.dolfinx.nematic import solve
+s = get("mms-q-axi")
+r = solve(s._problem(s.space_solution, "all", 8, "BDF2", 0.25, 0.5))
+if MPI.COMM_WORLD.rank == 0:
+    pairs = " ".join(f"{k[0]}-{k[1]}={v!r}" for k, v in sorted(r.errors.items()))
+    print(f"RESULT {pairs} dofs={r.dofs}")
+"""
+
+
+@pytest.mark.mpi
+def test_nematic_order_under_mpi_matches_serial(tmp_path):
+    out = {
+        n: dict(kv.split("=") for kv in text.split())
+        for n, text in _result_lines(tmp_path, "q.py", Q_SCRIPT).items()
+    }
+    assert out[1]["dofs"] == out[2]["dofs"]
+    for key, serial in out[1].items():
+        assert float(out[2][key]) == pytest.approx(float(serial), rel=1e-9), key

@@ -87,9 +87,7 @@ def newton_solver(comm, F, U, bcs, rtol=1e-10, atol=1e-12, max_it=25):
 
 def as_ufl(fn, x, t):
     """A manufactured callable (lcverify's ``to_numpy``, which keeps its sympy expression) as a
-    UFL expression of the spatial coordinate x and the time constant t."""
-    import sympy as sp
-
+    UFL expression of the spatial coordinate x and the time constant t (:func:`sympy_to_ufl`)."""
     from manufactured.calculus import T
     from manufactured.geometry import S0, S1
 
@@ -98,6 +96,56 @@ def as_ufl(fn, x, t):
         raise TypeError(
             "the dolfinx backend needs manufactured callables with their sympy expression (.expr)"
         )
-    names = {"sin": ufl.sin, "cos": ufl.cos, "exp": ufl.exp, "sqrt": ufl.sqrt, "tanh": ufl.tanh, "pi": np.pi}
-    names.update({"log": ufl.ln, "Abs": abs})
-    return sp.lambdify((S0, S1, T), expr, modules=[names])(x[0], x[1], t)
+    return sympy_to_ufl(expr, {S0: x[0], S1: x[1], T: t})
+
+
+def sympy_to_ufl(expr, symbols: dict):
+    """The sympy expression ``expr`` rebuilt in UFL, ``symbols`` mapping its free symbols to UFL.
+
+    Arithmetic, the elementary functions, and Piecewise (the clipping of the thresholding in the
+    manufactured sources) with relational, And and Or conditions, as nested ``ufl.conditional``.
+    """
+    import sympy as sp
+
+    def conv(e):
+        if e in symbols:
+            return symbols[e]
+        if e is sp.true or e is sp.false:
+            return bool(e)
+        if e.is_Number or e is sp.pi or e is sp.E:
+            return float(e)
+        if isinstance(e, sp.Piecewise):
+            out = None
+            for value, cond in reversed(e.args):
+                v = conv(value)
+                out = v if cond is sp.true or out is None else ufl.conditional(conv(cond), v, out)
+            return out
+        args = [conv(a) for a in e.args]
+        if isinstance(e, sp.Add):
+            return _fold(lambda u, w: u + w, args)
+        if isinstance(e, sp.Mul):
+            return _fold(lambda u, w: u * w, args)
+        if isinstance(e, sp.Pow):
+            return args[0] ** args[1]
+        if isinstance(e, sp.Or):
+            return _fold(ufl.Or, args)
+        if isinstance(e, sp.And):
+            return _fold(ufl.And, args)
+        relation = {sp.LessThan: ufl.le, sp.StrictLessThan: ufl.lt, sp.GreaterThan: ufl.ge}
+        relation[sp.StrictGreaterThan] = ufl.gt
+        if type(e) in relation:
+            return relation[type(e)](*args)
+        functions = {sp.sin: ufl.sin, sp.cos: ufl.cos, sp.exp: ufl.exp, sp.tanh: ufl.tanh, sp.log: ufl.ln}
+        functions[sp.Abs] = abs
+        if e.func in functions:
+            return functions[e.func](*args)
+        raise TypeError(f"sympy_to_ufl: no UFL counterpart for {type(e).__name__} in {e}")
+
+    return conv(sp.sympify(expr))
+
+
+def _fold(op, items):
+    out = items[0]
+    for item in items[1:]:
+        out = op(out, item)
+    return out

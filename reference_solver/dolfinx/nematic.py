@@ -1,0 +1,211 @@
+r"""The nematic order alone on dolfinx: :class:`lcverify.protocol.CoupledProblem` with the module
+``nematic`` and phi, v prescribed (the mms-q-* scenes), a second implementation beside
+``reference_solver.skfem.mms_full``.
+
+Eq. (11) with the molecular field (12) and the co-rotation (15), for Q = q0 B0 + q1 B1 + q2 B2
+(the reduced components of :mod:`reference_solver.skfem.reduced`, P2 each, one blocked space):
+
+.. math::
+
+    \int [(d_t Q + h_s v\cdot\nabla Q - S - \Gamma(c M(Q) - G) - f_Q) : \Psi
+          + \Gamma\, c L_1 \nabla Q \mathbin{\vdots} \nabla\Psi]\, w = 0
+    \quad\text{for every } \Psi = \psi_0 B_0 + \psi_1 B_1 + \psi_2 B_2,
+
+w = 1 or 2 pi r; grad Psi carries the axisymmetric hoop entries (Psi_rr - Psi_thth)/r and
+Psi_rz / r, so the test side is built by the same map from components to tensors as the
+unknown. c = h_s (1 - phi)/2 (thresholded when the problem's terms say so), h_s = h_s(phi_c -
+phi) on the advection; M, G, S, the flux c L1 grad Q are lcverify.model's functions evaluated on
+UFL expressions. phi and v are the exact fields as UFL expressions of (x, t), their gradients by
+UFL differentiation.
+
+Dirichlet data from the exact solution on the boundary; on the axis (axisymmetric, x0 = 0) only
+q0 = (Q_rr - Q_thth)/2 and q1 = Q_rz, which vanish there. BDF1/BDF2 with a constant step, Newton
+with the UFL Jacobian and MUMPS; the errors at t_end as the protocol defines them (L2 and H1 of
+the reduced-frame components Q_00, Q_01, Q_11, summed). Runs serially or under mpirun.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+from petsc4py import PETSc
+
+from lcverify import model as m
+from lcverify.model import tensor as T
+from lcverify.protocol import CoupledProblem, CoupledResult
+from reference_solver.dolfinx import compat
+from reference_solver.skfem import bdf, reduced
+
+MODULES = {"nematic"}
+PRESCRIBED = {"phi", "v"}
+#: the components that vanish on the axis (q0 = (Q_rr - Q_thth)/2, q1 = Q_rz)
+AXIS_ZERO = (0, 1)
+#: quadrature of the weak form, as scikit-fem's (intorder 6): the thresholding's clip has kinks, and
+#: their quadrature error (2e-3 of the Q error at h = 1/8 with degree 8) would hide a real difference
+QUADRATURE_DEGREE = 6
+
+
+def _check(p: CoupledProblem) -> None:
+    if set(p.modules) != MODULES or set(p.prescribed) != PRESCRIBED:
+        raise ValueError(
+            f"the dolfinx nematic solver solves the modules {sorted(MODULES)} with {sorted(PRESCRIBED)} "
+            f"prescribed, got modules {list(p.modules)}, prescribed {list(p.prescribed)}"
+        )
+    if p.scheme not in ("BDF1", "BDF2"):
+        raise ValueError(f"scheme must be 'BDF1' or 'BDF2', got {p.scheme!r}")
+
+
+def tensor_of(components, geometry, r):
+    """(Q, grad Q) of three scalar UFL fields, grad_Q[i][j][k] = d_i Q_jk (with the hoop row)."""
+    d0 = [q.dx(0) for q in components]
+    d1 = [q.dx(1) for q in components]
+    return reduced.tensor(list(components), d0, d1, geometry, r)
+
+
+def residual(U, U1, U2, test, p: CoupledProblem, dt, a, t, x):
+    """The weak form of the module docstring (a: the BDF weights as Constants)."""
+    c, tm, geo = p.coefficients, p.terms, p.geometry
+    r = x[0]
+    weight = 2 * math.pi * r if geo == "axisymmetric" else 1.0
+    e = p.exact
+    phi = compat.as_ufl(e["phi"], x, t)
+    vel = [compat.as_ufl(e["v"][k], x, t) for k in range(2)]
+    grad_phi = [phi.dx(0), phi.dx(1), 0.0]
+    _, Gv = reduced.vector(vel, [vel[0].dx(0), vel[1].dx(0)], [vel[0].dx(1), vel[1].dx(1)], geo, r)
+    threshold = m.PAPER_THRESHOLD if tm.threshold else None
+    conc = m.nematic_concentration(phi, threshold)
+    q = [U[k] for k in range(3)]
+    Q, GQ = tensor_of(q, geo, r)
+    Q1 = reduced.tensor([U1[k] for k in range(3)], [0.0] * 3, [0.0] * 3, geo, r)[0]
+    Q2 = reduced.tensor([U2[k] for k in range(3)], [0.0] * 3, [0.0] * 3, geo, r)[0]
+    Psi, GPsi = tensor_of([test[k] for k in range(3)], geo, r)
+    zeros = T.zeros()
+    anchor = c if tm.anchoring_field else c.with_(W=0.0)
+    local = m.molecular_field(conc, Q, grad_phi, zeros, anchor, p.anchoring, m.THIRD_AXIS)
+    flux = m.distortional_flux(conc, GQ, c)
+    S = m.corotation(Gv, Q, conc, c) if tm.corotation else zeros
+    h_adv = m.smoothed_heaviside(threshold.phi_c - phi, threshold.d) if threshold else 1.0
+    f_Q = [[compat.as_ufl(p.sources["Q"][i][j], x, t) for j in range(3)] for i in range(3)]
+    form = 0.0
+    for i in range(3):
+        for j in range(3):
+            rate = (a[0] * Q[i][j] + a[1] * Q1[i][j] + a[2] * Q2[i][j]) / dt
+            if tm.advect_Q:
+                rate = rate + h_adv * sum(vel[k] * GQ[k][i][j] for k in range(2))
+            R = rate - S[i][j] - c.Gamma * local[i][j] - f_Q[i][j]
+            form = form + R * Psi[i][j] + c.Gamma * sum(flux[k][i][j] * GPsi[k][i][j] for k in range(3))
+    dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": QUADRATURE_DEGREE})
+    return form * weight * dx
+
+
+def _exact_components(p: CoupledProblem, x, t):
+    """The exact unknowns (q0, q1, q2) as UFL expressions (frame components mapped back)."""
+    frame = [compat.as_ufl(p.exact["Q"][k], x, t) for k in range(3)]
+    return list(reduced.unknown_components(frame, p.geometry))
+
+
+def _boundary_conditions(p: CoupledProblem, W, exact, domain):
+    """(bcs, update(t)): exact values on the boundary; on the axis only q0, q1 (zero there)."""
+    from dolfinx import mesh as dmesh
+
+    (a0, _), (b0, b1) = p.domain
+    on_axis = p.geometry == "axisymmetric" and abs(a0) < 1e-14
+    fdim = domain.topology.dim - 1
+
+    def off_axis(X):
+        return (X[0] > a0 + 1e-12) | np.isclose(X[1], b0) | np.isclose(X[1], b1)
+
+    everywhere = dmesh.locate_entities_boundary(domain, fdim, lambda X: np.full(X.shape[1], True))
+    outer = dmesh.locate_entities_boundary(domain, fdim, off_axis) if on_axis else everywhere
+    bcs, funcs = [], []
+    for k in range(3):
+        sub = W.sub(k)
+        space, _ = sub.collapse()
+        g = fem.Function(space)
+        facets = everywhere if (on_axis and k in AXIS_ZERO) else outer
+        dofs = fem.locate_dofs_topological((sub, space), fdim, facets)
+        bcs.append(fem.dirichletbc(g, dofs, sub))
+        funcs.append((g, fem.Expression(exact[k], space.element.interpolation_points())))
+
+    def update():
+        for g, expr in funcs:
+            g.interpolate(expr)
+
+    return bcs, update
+
+
+def _fill(U, W, exact) -> None:
+    """U = the interpolant of the exact components (at the current value of t)."""
+    for k in range(3):
+        space, dofs = W.sub(k).collapse()
+        f = fem.Function(space)
+        f.interpolate(fem.Expression(exact[k], space.element.interpolation_points()))
+        U.x.array[np.asarray(dofs)] = f.x.array
+    U.x.scatter_forward()
+
+
+def _errors(U, p: CoupledProblem, x, t) -> dict:
+    weight = 2 * math.pi * x[0] if p.geometry == "axisymmetric" else 1.0
+    dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": 10})
+    num = reduced.frame_components([U[k] for k in range(3)], p.geometry)
+    ex = [compat.as_ufl(p.exact["Q"][k], x, t) for k in range(3)]
+    err = [num[k] - ex[k] for k in range(3)]
+    l2 = compat.assemble_scalar(sum(e * e for e in err) * weight * dx)
+    h1 = compat.assemble_scalar(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in err) * weight * dx)
+    return {("Q", "L2"): math.sqrt(l2), ("Q", "H1"): math.sqrt(h1)}
+
+
+def solve(problem: CoupledProblem) -> CoupledResult:
+    start = time.perf_counter()
+    p = problem
+    _check(p)
+    comm = MPI.COMM_WORLD
+    domain = compat.rectangle(comm, p.domain, p.cells_per_side)
+    W = fem.FunctionSpace(domain, ufl.VectorElement("CG", domain.ufl_cell(), 2, dim=3))
+    U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
+    x = ufl.SpatialCoordinate(domain)
+    t = fem.Constant(domain, PETSc.ScalarType(p.t0))
+    dt = fem.Constant(domain, PETSc.ScalarType(p.dt))
+    order = 1 if p.scheme == "BDF1" else 2
+    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (*bdf.weights(order), 0.0)[:3]]
+    F = residual(U, U1, U2, ufl.TestFunction(W), p, dt, a, t, x)
+    exact = _exact_components(p, x, t)
+    bcs, update = _boundary_conditions(p, W, exact, domain)
+    newton = compat.newton_solver(comm, F, U, bcs)
+
+    times = [p.t0 + k * p.dt for k in range(order)]
+    if order == 2:
+        t.value = times[0]
+        _fill(U2, W, exact)
+    t.value = times[-1]
+    _fill(U1, W, exact)
+    time_now, steps, iterations = times[-1], 0, 0
+    for _ in range(int(round((p.t_end - p.t0) / p.dt)) - (order - 1)):
+        time_now += p.dt
+        t.value = time_now
+        update()
+        U.x.array[:] = U1.x.array
+        its, converged = newton.solve(U)
+        if not converged:
+            raise RuntimeError(f"dolfinx nematic: Newton did not converge at t = {time_now:g}")
+        iterations += its
+        steps += 1
+        U2.x.array[:] = U1.x.array
+        U1.x.array[:] = U.x.array
+    errors = _errors(U, p, x, t)
+    (a0, a1), _ = p.domain
+    dofs = W.dofmap.index_map.size_global * W.dofmap.index_map_bs
+    return CoupledResult(
+        errors,
+        dofs,
+        (a1 - a0) / p.cells_per_side,
+        steps,
+        iterations,
+        "mumps (PETSc)",
+        time.perf_counter() - start,
+    )
