@@ -76,6 +76,7 @@ class ElastocapillaryScaling(Scene):
 
     geometry = "planar"
     max_level = 2
+    problem_kind = "nematic_drop"
     #: a sweep of twelve seed-case runs (about an hour on two cores): not in the quick suite
     quick = False
 
