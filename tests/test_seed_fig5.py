@@ -127,3 +127,29 @@ def test_fig5_checks_can_pass_and_fail():
     big = _points(axi, lambda n: [0.02, 0.04, 0.08] if n != 8 else [-0.02, -0.04, -0.08], lambda n: [0.1] * 3)
     failed = {v.check for v in axi.checks(big) if not v.passed}
     assert failed == {"Fig. 5: negligible deformation at every l_ec* (Case 7)"}
+
+
+def test_interface_profile_reads_f_a_and_the_tangential_flow_on_the_contour():
+    """A circle of radius 0.8 (phi = |x| - 0.8), f_a peaking at 60 degrees from the pole, and a
+    flow along e_theta (towards the equator) of speed sin(2 theta): the profile finds both."""
+    import meshio
+    import skfem
+
+    from lcverify.report.fields import interface_profile
+
+    mesh = skfem.MeshTri.init_tensor(np.linspace(0, 1.5, 61), np.linspace(0, 1.5, 61))
+    x0, x1 = mesh.p
+    theta = np.arctan2(x0, x1)  # from the pole (the x1 axis)
+    speed = np.sin(2 * theta)
+    data = {
+        "phi": np.hypot(x0, x1) - 0.8,
+        "f_a": np.exp(-(((theta - np.radians(60)) / 0.2) ** 2)),
+        "v0": speed * np.cos(theta),
+        "v1": -speed * np.sin(theta),
+    }
+    points = np.vstack([mesh.p, np.zeros(mesh.p.shape[1])]).T
+    profile = interface_profile(meshio.Mesh(points, [("triangle", mesh.t.T)], point_data=data))
+    assert profile.loc[profile.f_a.idxmax(), "angle_from_pole"] == 60.0
+    assert np.allclose(np.hypot(profile.x0, profile.x1), 0.8, atol=2e-3)
+    inner = profile[(profile.angle_from_pole > 0) & (profile.angle_from_pole < 90)]
+    assert np.allclose(inner.u_t, np.sin(2 * np.radians(inner.angle_from_pole)), atol=2e-3)

@@ -112,3 +112,66 @@ def _cores(ax, cores, t: float) -> None:
             xs = [sx * row[a] for sx, _ in MIRRORS]
             ys = [sy * row[b] for _, sy in MIRRORS]
             ax.plot(xs, ys, "o", color="limegreen", markersize=5, markeredgecolor="k", markeredgewidth=0.5)
+
+
+def interface_profile(mesh, angles_deg=tuple(range(0, 91, 5))):
+    """f_a and the tangential velocity u_t along the phi = 0 contour of a snapshot, against the
+    angle from the pole (the x1 axis: 0 at the pole, 90 at the equator); u_t > 0 points towards
+    the equator. Points of the contour are read by linear interpolation on the snapshot's mesh."""
+    import matplotlib.tri as mtri
+    import pandas as pd
+
+    p, tri = mesh.points[:, :2], mesh.cells_dict["triangle"]
+    tr = mtri.Triangulation(p[:, 0], p[:, 1], tri)
+    data = {k: np.asarray(mesh.point_data[k], dtype=float) for k in ("phi", "f_a", "v0", "v1")}
+    fig = plt.figure()
+    contour = plt.tricontour(tr, data["phi"], levels=[0.0])
+    segments = [seg for level in contour.allsegs for seg in level]
+    plt.close(fig)
+    pts = np.vstack(segments)
+    angle = np.degrees(np.arctan2(pts[:, 0], pts[:, 1]))
+    order = np.argsort(angle)
+    angle, pts = angle[order], pts[order]
+    rows = []
+    for target in angles_deg:
+        x0, x1 = np.interp(target, angle, pts[:, 0]), np.interp(target, angle, pts[:, 1])
+        values = {k: float(mtri.LinearTriInterpolator(tr, data[k])(x0, x1)) for k in ("f_a", "v0", "v1")}
+        th = np.radians(target)
+        u_t = values["v0"] * np.cos(th) - values["v1"] * np.sin(th)
+        rows.append({"angle_from_pole": float(target), "x0": x0, "x1": x1, "f_a": values["f_a"], "u_t": u_t})
+    return pd.DataFrame(rows)
+
+
+def marangoni_figure(run_dir, snapshot: dict, out_dir: Path, name: str, axes=("r", "z")):
+    """Fig. 10: the anchoring energy density f_a in grey, phi = 0 in black, the velocity as
+    arrows, on the quarter; and f_a and u_t along the interface against the angle from the pole.
+    (path, profile table), or None when the snapshot has no f_a and velocity."""
+    import matplotlib.tri as mtri
+
+    mesh = read_snapshot(run_dir, snapshot)
+    if not {"f_a", "v0", "v1", "phi"} <= set(mesh.point_data):
+        return None
+    p, tri = mesh.points[:, :2], mesh.cells_dict["triangle"]
+    tr = mtri.Triangulation(p[:, 0], p[:, 1], tri)
+    f_a = np.asarray(mesh.point_data["f_a"], dtype=float)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    shade = ax[0].tripcolor(tr, f_a, shading="gouraud", cmap="gray_r")
+    fig.colorbar(shade, ax=ax[0], label="f_a  [L1 / R^2]")
+    ax[0].tricontour(tr, np.asarray(mesh.point_data["phi"], dtype=float), levels=[0.0], colors="k")
+    extent = float(p.max())
+    n = 24
+    s = (np.arange(n) + 0.5) / n * extent
+    X, Y = np.meshgrid(s, s)
+    U = mtri.LinearTriInterpolator(tr, np.asarray(mesh.point_data["v0"], dtype=float))(X, Y)
+    V = mtri.LinearTriInterpolator(tr, np.asarray(mesh.point_data["v1"], dtype=float))(X, Y)
+    ax[0].quiver(X, Y, U, V, color="tab:red")
+    ax[0].set(xlabel=axes[0], ylabel=axes[1], aspect="equal", title=f"t = {snapshot['t']:.3g}")
+    profile = interface_profile(mesh)
+    ax[1].plot(profile.angle_from_pole, profile.f_a, "k.-", label="f_a on phi = 0")
+    ax[1].set(xlabel="angle from the pole [deg]", ylabel="f_a  [L1 / R^2]")
+    twin = ax[1].twinx()
+    twin.plot(profile.angle_from_pole, profile.u_t, "r.-", label="u_t (to the equator > 0)")
+    twin.axhline(0.0, color="r", lw=0.5)
+    twin.set_ylabel("u_t  [R sigma / eta_i]", color="r")
+    fig.legend(loc="upper center", fontsize=8, ncol=2)
+    return scene_figure(fig, out_dir, f"{name}-marangoni"), profile

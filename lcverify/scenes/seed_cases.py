@@ -142,6 +142,8 @@ WINDING = {1: 0.5, 2: -0.5, 3: 0.5, 4: -0.5, 8: -0.5}
 #: field snapshots of every nematic run, the stages of Fig. 2: the initial alignment, the
 #: retraction under way (cores nucleate at t ~ 2-4 in Cases 1-8), and the end state (Fig. 3)
 SNAPSHOT_TIMES = (0.0, 2.0, 5.0, math.inf)
+#: the case of Fig. 10 (anchoring energy and Marangoni flow)
+MARANGONI_CASE = 8
 WINDING_TOL = 0.1
 
 
@@ -530,11 +532,34 @@ class SeedCase(Scene):
         if path is None:
             return ""
         return (
-            "## The drop and its defects (Figs. 2, 3)\n\n"
+            self.marangoni_section(run, out_dir) + "## The drop and its defects (Figs. 2, 3)\n\n"
             "Grey: (1 - phi) q / 2 (black: isotropic or a core, white: q = q_e); black curve: phi = 0; "
             "green: the defect cores found (the nearest two to the interface); blue: the director. "
             "The computed quarter is mirrored about both symmetry lines.\n\n"
             f"![fields](figures/{path.name})\n\n"
+        )
+
+    def marangoni_section(self, run, out_dir) -> str:
+        """Case 8 only: Fig. 10, f_a and the velocity near the interface at the last snapshot."""
+        from lcverify.report import markdown_table
+        from lcverify.report.fields import marangoni_figure
+
+        if self.case != MARANGONI_CASE or not run.snapshots:
+            return ""
+        last = max(run.snapshots, key=lambda s: s["t"])
+        made = marangoni_figure(Path(out_dir) / "data" / run.scene, last, Path(out_dir), self.name)
+        if made is None:
+            return ""
+        path, profile = made
+        peak = profile.loc[profile.f_a.idxmax()]
+        return (
+            "## Anchoring energy and the flow along the interface (Fig. 10)\n\n"
+            f"At t = {last['t']:.3g} (the paper's Fig. 10 is at t = 183). f_a on the phi = 0 contour peaks "
+            f"{peak.angle_from_pole:g} degrees from the pole (the paper: 'peaking at a short distance above "
+            "the equator'); u_t is the velocity along the contour, positive towards the equator (the paper: "
+            "a Marangoni flow from low to high anchoring energy). Reported, not judged: this run ends long "
+            "before the paper's snapshot.\n\n"
+            f"![marangoni](figures/{path.name})\n\n" + markdown_table(profile) + "\n\n"
         )
 
 

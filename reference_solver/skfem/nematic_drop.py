@@ -472,7 +472,8 @@ def solve(
     table = pd.DataFrame(rows)
     if fields_out is not None:
         for t, x in states:
-            fields_out[f"t{t:.4g}"] = (t, snapshots.field_mesh(S, ds.geo, np.asarray(x), p.fine_extent))
+            mesh = snapshots.field_mesh(S, ds.geo, np.asarray(x), p.fine_extent, ds.system)
+            fields_out[f"t{t:.4g}"] = (t, mesh)
     cost = {
         "dofs": S.N,
         "cells": ds.mesh.nelements,
