@@ -36,7 +36,7 @@ from lcverify import model as m
 from lcverify.model import axisymmetric as ax
 from lcverify.model import tensor as T
 from lcverify.protocol import CoupledProblem, CoupledResult
-from reference_solver.dolfinx import compat
+from reference_solver.dolfinx import compat, marching
 from reference_solver.skfem import bdf
 
 MODULES = {"flow", "phase"}
@@ -151,17 +151,9 @@ class _Exact:
 
 def _boundary_conditions(p: CoupledProblem, exact: _Exact, domain):
     """(bcs, update(t)): exact values on the boundary (axis: v_r only), p at the corner."""
-    from dolfinx import mesh as dmesh
-
-    (a0, a1), (b0, b1) = p.domain
-    on_axis = p.geometry == "axisymmetric" and abs(a0) < 1e-14
+    everywhere, outer, on_axis = compat.rectangle_boundary(domain, p.domain, p.geometry)
+    (_, a1), (_, b1) = p.domain
     fdim = domain.topology.dim - 1
-
-    def off_axis(X):
-        return (X[0] > a0 + 1e-12) | np.isclose(X[1], b0) | np.isclose(X[1], b1)
-
-    everywhere = dmesh.locate_entities_boundary(domain, fdim, lambda X: np.full(X.shape[1], True))
-    outer = dmesh.locate_entities_boundary(domain, fdim, off_axis) if on_axis else everywhere
     bcs, funcs = [], []
     for name, (sub, space, _, expr) in exact.subs.items():
         g = fem.Function(space)
@@ -230,34 +222,9 @@ def solve(problem: CoupledProblem) -> CoupledResult:
 
     newton = compat.newton_solver(comm, F, U, bcs)
 
-    times = [p.t0 + k * p.dt for k in range(order)]
-    if order == 2:
-        exact.fill(U2, times[0])
-    exact.fill(U1, times[-1])
-    time_now = times[-1]
-    steps, iterations = 0, 0
-    nsteps = int(round((p.t_end - p.t0) / p.dt)) - (order - 1)
-    for _ in range(nsteps):
-        time_now += p.dt
-        update(time_now)  # also sets t for the sources
-        U.x.array[:] = U1.x.array
-        its, converged = newton.solve(U)
-        if not converged:
-            raise RuntimeError(f"dolfinx CHNS: Newton did not converge at t = {time_now:g}")
-        iterations += its
-        steps += 1
-        U2.x.array[:] = U1.x.array
-        U1.x.array[:] = U.x.array
+    def update_at(time_value):
+        update(time_value)  # also sets t for the sources
+
+    time_now, steps, iterations = marching.march(p, U, U1, U2, exact.fill, update_at, newton, "CHNS")
     t.value = time_now
-    errors = _errors(U, exact, p, x)
-    (a0_, a1_), _ = p.domain
-    dofs = W.dofmap.index_map.size_global * W.dofmap.index_map_bs
-    return CoupledResult(
-        errors,
-        dofs,
-        (a1_ - a0_) / p.cells_per_side,
-        steps,
-        iterations,
-        "mumps (PETSc)",
-        time.perf_counter() - start,
-    )
+    return marching.result(p, W, _errors(U, exact, p, x), steps, iterations, start)

@@ -25,6 +25,21 @@ def rectangle(comm, domain, n: int):
     )
 
 
+def rectangle_boundary(domain, box, geometry: str):
+    """(every boundary facet, the facets off the axis, whether x0 = a0 is the axis) of the
+    rectangle ``box`` = ((a0, a1), (b0, b1)); off the axis is every facet when it is not one."""
+    (a0, _), (b0, b1) = box
+    on_axis = geometry == "axisymmetric" and abs(a0) < 1e-14
+    fdim = domain.topology.dim - 1
+
+    def off_axis(X):
+        return (X[0] > a0 + 1e-12) | np.isclose(X[1], b0) | np.isclose(X[1], b1)
+
+    everywhere = dmesh.locate_entities_boundary(domain, fdim, lambda X: np.full(X.shape[1], True))
+    outer = dmesh.locate_entities_boundary(domain, fdim, off_axis) if on_axis else everywhere
+    return everywhere, outer, on_axis
+
+
 def mesh_from(comm, points, cells):
     """A P1 triangle mesh from (n, 2) points and (m, 3) cells given on rank 0 (e.g. a scikit-fem
     mesh's p.T and t.T), distributed by dolfinx."""

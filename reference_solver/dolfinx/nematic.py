@@ -38,7 +38,7 @@ from petsc4py import PETSc
 from lcverify import model as m
 from lcverify.model import tensor as T
 from lcverify.protocol import CoupledProblem, CoupledResult
-from reference_solver.dolfinx import compat
+from reference_solver.dolfinx import compat, marching
 from reference_solver.skfem import bdf, reduced
 
 MODULES = {"nematic"}
@@ -111,17 +111,8 @@ def _exact_components(p: CoupledProblem, x, t):
 
 def _boundary_conditions(p: CoupledProblem, W, exact, domain):
     """(bcs, update(t)): exact values on the boundary; on the axis only q0, q1 (zero there)."""
-    from dolfinx import mesh as dmesh
-
-    (a0, _), (b0, b1) = p.domain
-    on_axis = p.geometry == "axisymmetric" and abs(a0) < 1e-14
+    everywhere, outer, on_axis = compat.rectangle_boundary(domain, p.domain, p.geometry)
     fdim = domain.topology.dim - 1
-
-    def off_axis(X):
-        return (X[0] > a0 + 1e-12) | np.isclose(X[1], b0) | np.isclose(X[1], b1)
-
-    everywhere = dmesh.locate_entities_boundary(domain, fdim, lambda X: np.full(X.shape[1], True))
-    outer = dmesh.locate_entities_boundary(domain, fdim, off_axis) if on_axis else everywhere
     bcs, funcs = [], []
     for k in range(3):
         sub = W.sub(k)
@@ -178,34 +169,14 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     bcs, update = _boundary_conditions(p, W, exact, domain)
     newton = compat.newton_solver(comm, F, U, bcs)
 
-    times = [p.t0 + k * p.dt for k in range(order)]
-    if order == 2:
-        t.value = times[0]
-        _fill(U2, W, exact)
-    t.value = times[-1]
-    _fill(U1, W, exact)
-    time_now, steps, iterations = times[-1], 0, 0
-    for _ in range(int(round((p.t_end - p.t0) / p.dt)) - (order - 1)):
-        time_now += p.dt
-        t.value = time_now
+    def fill(V, time_value):
+        t.value = time_value
+        _fill(V, W, exact)
+
+    def update_at(time_value):
+        t.value = time_value
         update()
-        U.x.array[:] = U1.x.array
-        its, converged = newton.solve(U)
-        if not converged:
-            raise RuntimeError(f"dolfinx nematic: Newton did not converge at t = {time_now:g}")
-        iterations += its
-        steps += 1
-        U2.x.array[:] = U1.x.array
-        U1.x.array[:] = U.x.array
-    errors = _errors(U, p, x, t)
-    (a0, a1), _ = p.domain
-    dofs = W.dofmap.index_map.size_global * W.dofmap.index_map_bs
-    return CoupledResult(
-        errors,
-        dofs,
-        (a1 - a0) / p.cells_per_side,
-        steps,
-        iterations,
-        "mumps (PETSc)",
-        time.perf_counter() - start,
-    )
+
+    time_now, steps, iterations = marching.march(p, U, U1, U2, fill, update_at, newton, "nematic")
+    t.value = time_now
+    return marching.result(p, W, _errors(U, p, x, t), steps, iterations, start)

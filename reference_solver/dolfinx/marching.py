@@ -1,0 +1,48 @@
+"""Constant-step BDF1/BDF2 of a manufactured-solution problem on dolfinx, and its result record
+(shared by :mod:`chns` and :mod:`nematic`)."""
+
+from __future__ import annotations
+
+import time
+
+from lcverify.protocol import CoupledProblem, CoupledResult
+
+
+def march(p: CoupledProblem, U, U1, U2, fill, update, newton, label: str):
+    """From t0 to t_end in steps of dt: BDF2 starts from the exact solution at t0 and t0 + dt
+    (``fill(V, t)`` interpolates it into V), BDF1 from t0. Each step calls ``update(t)`` (the
+    Dirichlet data and the sources' time) and Newton from the last step's solution.
+    (final time, steps, Newton iterations)."""
+    order = 1 if p.scheme == "BDF1" else 2
+    times = [p.t0 + k * p.dt for k in range(order)]
+    if order == 2:
+        fill(U2, times[0])
+    fill(U1, times[-1])
+    time_now, steps, iterations = times[-1], 0, 0
+    for _ in range(int(round((p.t_end - p.t0) / p.dt)) - (order - 1)):
+        time_now += p.dt
+        update(time_now)
+        U.x.array[:] = U1.x.array
+        its, converged = newton.solve(U)
+        if not converged:
+            raise RuntimeError(f"dolfinx {label}: Newton did not converge at t = {time_now:g}")
+        iterations += its
+        steps += 1
+        U2.x.array[:] = U1.x.array
+        U1.x.array[:] = U.x.array
+    return time_now, steps, iterations
+
+
+def result(p: CoupledProblem, W, errors: dict, steps: int, iterations: int, start: float) -> CoupledResult:
+    """The CoupledResult of a run that began at perf_counter() = ``start`` on the space W."""
+    (a0, a1), _ = p.domain
+    dofs = W.dofmap.index_map.size_global * W.dofmap.index_map_bs
+    return CoupledResult(
+        errors,
+        dofs,
+        (a1 - a0) / p.cells_per_side,
+        steps,
+        iterations,
+        "mumps (PETSc)",
+        time.perf_counter() - start,
+    )
