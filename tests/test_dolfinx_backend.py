@@ -332,3 +332,34 @@ def test_nematic_order_under_mpi_matches_serial(tmp_path):
     assert out[1]["dofs"] == out[2]["dofs"]
     for key, serial in out[1].items():
         assert float(out[2][key]) == pytest.approx(float(serial), rel=1e-9), key
+
+
+@pytest.mark.parametrize("scene", ["mms-full-planar", "mms-full-axi"])
+def test_full_model_agrees_with_skfem(scene):
+    """The full model on dolfinx (one mixed space with the carried H, the nematic and anchoring
+    stresses) against scikit-fem on the same meshes, with the nematic stress alone, the anchoring
+    stress alone and every term with BDF2: the judged fields' errors (v, p, phi, mu, Q) agree to
+    1e-4 (measured: 2e-5 at most). H, reported and not judged by mms-full, agrees to 1e-4 in the
+    planar geometry; axisymmetric it differs by 5.6e-4 at 4 cells per side (1.8e-3 at 8, 4.6e-2
+    at 16 with every term off, while v and Q agree to 1e-8): an open discrepancy of the two
+    implementations (docs/dolfinx.md), bounded here at 1e-3 so that it cannot grow unseen."""
+    from lcverify.protocol import load
+
+    s = get(scene)
+    for config, scheme in (("nematic_stress", "BDF1"), ("anchoring_stress", "BDF1"), ("all", "BDF2")):
+        prob = s._problem(s.space_solution, config, 4, scheme, 0.25, 0.5)
+        d = load("reference_solver.dolfinx.full:solve")(prob)
+        k = load("reference_solver.skfem.mms_full:solve")(prob)
+        assert d.dofs == k.dofs and d.steps == k.steps
+        for key, value in k.errors.items():
+            rel = 1e-3 if (key[0] == "H" and s.geometry == "axisymmetric") else 1e-4
+            assert d.errors[key] == pytest.approx(value, rel=rel), (config, key)
+
+
+def test_full_model_refuses_the_segregated_scheme():
+    from lcverify.protocol import load
+
+    s = get("mms-full-planar")
+    prob = s._problem(s.time_solution, "all", 2, "BDF1", 0.5, 0.5, coupling="segregated")
+    with pytest.raises(ValueError, match="monolithic"):
+        load("reference_solver.dolfinx.full:solve")(prob)

@@ -111,6 +111,12 @@ class ManufacturedScene(Scene):
         "configs": Setting("each", "'each' (base, each term alone, all), 'all', or a comma list"),
         "temporal": Setting(1, "1: also run the BDF1/BDF2 ladder of the all-terms problem", low=0, high=1),
         "coarsest_cells": Setting(4, "cells per side on the coarsest rung", low=2, high=32),
+        "couplings": Setting(
+            "all",
+            "'all': the BDF ladders of every scheme the scene has (mms-full: monolithic and segregated); "
+            "'monolithic': that one only, for a solver without the segregated scheme",
+            choices=("all", "monolithic"),
+        ),
     }
 
     def terms_for(self, config: str) -> Terms:
@@ -131,10 +137,10 @@ class ManufacturedScene(Scene):
                 )
         return configs
 
-    def temporal_cases(self):
-        return [
-            (s, c, s if c == "monolithic" else f"{s}-{c}") for c in self.couplings for s in ("BDF1", "BDF2")
-        ]
+    def temporal_cases(self, which: str = "all"):
+        """(scheme, coupling, case name) of the BDF ladders; ``which`` is the couplings setting."""
+        couplings = self.couplings if which == "all" else ("monolithic",)
+        return [(s, c, s if c == "monolithic" else f"{s}-{c}") for c in couplings for s in ("BDF1", "BDF2")]
 
     @staticmethod
     def expected_time_order(case: str) -> int:
@@ -143,7 +149,7 @@ class ManufacturedScene(Scene):
     def check_names(self, settings):
         cases = self.configs(settings["configs"])
         if settings["temporal"]:
-            cases += [name for _, _, name in self.temporal_cases()]
+            cases += [name for _, _, name in self.temporal_cases(settings["couplings"])]
         return [f"{c}: {f} {n} order" for c in cases for (f, n) in self.space_orders]
 
     def _problem(self, solution, config, cells, scheme, dt, t_end, coupling="monolithic"):
@@ -182,7 +188,7 @@ class ManufacturedScene(Scene):
                     prob = self._problem(self.space_solution, config, n, "BDF1", 0.5, 0.5)
                     records += self._record(solve(prob), config, {"h": 1.0 / n}, cost, progress)
             if settings["temporal"]:
-                for scheme, coupling, case in self.temporal_cases():
+                for scheme, coupling, case in self.temporal_cases(settings["couplings"]):
                     for k in range(4 + level):
                         dt = self.first_time_step / 2**k
                         prob = self._problem(

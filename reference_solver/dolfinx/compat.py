@@ -11,6 +11,24 @@ from mpi4py import MPI
 VERSION = tuple(int(v) for v in __import__("dolfinx").__version__.split(".")[:2])
 
 
+def _ffcx_zero_blocks() -> None:
+    """FFCx 0.5 reads ``.args`` of every term of a bilinear block, but a term whose factors
+    multiply to a literal zero is a bare ``LiteralFloat``, which has none ("'LiteralFloat'
+    object has no attribute 'args'"). It appears when the expanded Jacobian of a tensor
+    equation has a product whose coefficients cancel (the axisymmetric reduced basis of Q and
+    H, the carried H of the full model). An empty ``args`` makes FFCx keep the term, which
+    adds zero."""
+    try:
+        from ffcx.codegeneration.C import cnodes
+    except ImportError:  # another FFCx layout: nothing to patch
+        return
+    if not hasattr(cnodes.LiteralFloat, "args"):
+        cnodes.LiteralFloat.args = ()
+
+
+_ffcx_zero_blocks()
+
+
 def function_space(domain, degree: int):
     """Scalar Lagrange space of a degree (0.5: FunctionSpace(mesh, ("CG", k)))."""
     return fem.FunctionSpace(domain, ("CG", degree))

@@ -1,0 +1,287 @@
+r"""The full model on dolfinx: :class:`lcverify.protocol.CoupledProblem` with the modules flow,
+phase and nematic (the mms-full-* scenes, monolithic), beside ``reference_solver.skfem.mms_full``.
+
+Unknowns (v, p, phi, mu, Q, H) in one mixed space: Taylor-Hood P2^2/P1, P2 for phi and mu, and
+three P2 reduced components each for Q and the carried molecular field H (eq. 12 as an
+auxiliary equation). With tau = -p I + 2 eta(phi) D + (tau_n - tau_ae) [nematic_stress]
++ tau_ae [anchoring_stress] (eqs. 18-21) and c the concentration:
+
+.. math::
+
+    R_v &= \int [\rho(d_t v + v\cdot\nabla v - g) - \mu\nabla\phi - f_v]\cdot w_v
+           + \tau : \nabla w_v \\
+    R_p &= -\int q(\nabla\cdot v - f_p) \\
+    R_\phi &= \int (d_t\phi + v\cdot\nabla\phi - f_\phi)\psi + \gamma\nabla\mu\cdot\nabla\psi \\
+    R_\mu &= \int (\mu - f_0'(\phi) - f_\mu)\chi - \lambda\nabla\phi\cdot\nabla\chi \\
+    R_Q &= \int (d_t Q + h_s v\cdot\nabla Q - S - \Gamma H - f_Q) : \Psi \\
+    R_H &= \int (H - c M(Q) + G - f_H) : \Phi + c L_1 \nabla Q \mathbin{\vdots} \nabla\Phi
+
+all weighted by w = 1 or 2 pi r; grad of a test vector or tensor carries its axisymmetric hoop
+entries (:func:`chns.gradient`, :func:`nematic.tensor_of`). Every coefficient function is
+lcverify.model's on UFL expressions. Dirichlet data from the exact solution on the boundary;
+on the axis only v_r, q0, q1, h0, h1 (zero there); the pressure at the corner (a1, b1). The exact
+H divides by r (its hoop terms): it is taken at r = max(r, 1e-7), as scikit-fem does on the
+axis. BDF1/BDF2 with a constant step, Newton with the UFL Jacobian and MUMPS.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+from petsc4py import PETSc
+
+from lcverify import model as m
+from lcverify.model import tensor as T
+from lcverify.protocol import CoupledProblem, CoupledResult
+from reference_solver.dolfinx import compat, marching
+from reference_solver.dolfinx.chns import _divergence, gradient
+from reference_solver.dolfinx.nematic import tensor_of
+from reference_solver.skfem import bdf, reduced
+
+MODULES = {"flow", "phase", "nematic"}
+#: the sub-spaces of the mixed space, and the scalar components of each
+FIELDS = ("v", "p", "phi", "mu", "Q", "H")
+COMPONENTS = {"v": 2, "p": 1, "phi": 1, "mu": 1, "Q": 3, "H": 3}
+#: the components that vanish on the axis r = 0
+AXIS_ZERO = {"v": (0,), "Q": (0, 1), "H": (0, 1)}
+QUADRATURE_DEGREE = 6
+#: the exact fields are evaluated at r >= this (the hoop terms of H divide by r)
+AXIS_OFFSET = 1e-7
+
+
+def _check(p: CoupledProblem) -> None:
+    if set(p.modules) != MODULES or p.prescribed:
+        raise ValueError(
+            f"the dolfinx full model solves the modules {sorted(MODULES)} with nothing prescribed, got "
+            f"modules {list(p.modules)}, prescribed {list(p.prescribed)}"
+        )
+    if p.coupling != "monolithic":
+        raise ValueError("the dolfinx full model is monolithic (coupling='monolithic')")
+    if p.scheme not in ("BDF1", "BDF2"):
+        raise ValueError(f"scheme must be 'BDF1' or 'BDF2', got {p.scheme!r}")
+
+
+def mixed_space(domain):
+    cell = domain.ufl_cell()
+    P2 = ufl.FiniteElement("CG", cell, 2)
+    element = ufl.MixedElement(
+        [
+            ufl.VectorElement("CG", cell, 2),
+            ufl.FiniteElement("CG", cell, 1),
+            P2,
+            P2,
+            ufl.VectorElement("CG", cell, 2, dim=3),
+            ufl.VectorElement("CG", cell, 2, dim=3),
+        ]
+    )
+    return fem.FunctionSpace(domain, element)
+
+
+def _components(parts, name):
+    u = parts[FIELDS.index(name)]
+    return [u[k] for k in range(COMPONENTS[name])] if COMPONENTS[name] > 1 else [u]
+
+
+def residual(U, U1, U2, tests, p: CoupledProblem, dt, a, srcs, x):
+    c, tm, geo = p.coefficients, p.terms, p.geometry
+    r = x[0]
+    weight = 2 * math.pi * r if geo == "axisymmetric" else 1.0
+    c_rho, c_eta = tm.material_coefficients(c)
+    now, one, two = ufl.split(U), ufl.split(U1), ufl.split(U2)
+    v, pr, phi, mu = now[0], now[1], now[2], now[3]
+    q, h = _components(now, "Q"), _components(now, "H")
+    wv, wq, psi, chi = tests[0], tests[1], tests[2], tests[3]
+    Psi, GPsi = tensor_of(_components(tests, "Q"), geo, r)
+    Phi, GPhi = tensor_of(_components(tests, "H"), geo, r)
+    Q, GQ = tensor_of(q, geo, r)
+    H = reduced.tensor(h, [0.0] * 3, [0.0] * 3, geo, r)[0]
+    Q1 = reduced.tensor(_components(one, "Q"), [0.0] * 3, [0.0] * 3, geo, r)[0]
+    Q2 = reduced.tensor(_components(two, "Q"), [0.0] * 3, [0.0] * 3, geo, r)[0]
+    grad_phi = [phi.dx(0), phi.dx(1), 0.0]
+    threshold = m.PAPER_THRESHOLD if tm.threshold else None
+    conc = m.nematic_concentration(phi, threshold)
+
+    def bdf_rate(now_value, one_value, two_value):
+        return (a[0] * now_value + a[1] * one_value + a[2] * two_value) / dt
+
+    # flow: eqs. (16), (18)-(21); eqs. (17)/(18) at phi = 1 without a contrast (FFCx 0.5, chns.py)
+    Gv = gradient(v, geo, r)
+    rho = m.density(phi if c_rho.rho_n != c_rho.rho_i else 1.0, c_rho)
+    accel = [bdf_rate(v[j], one[0][j], two[0][j]) for j in range(2)]
+    if tm.inertia:
+        accel = [accel[j] + sum(v[i] * Gv[i][j] for i in range(2)) for j in range(2)]
+    tau = m.viscous_stress(phi if c_eta.eta_n != c_eta.eta_i else 1.0, m.rate_of_strain(Gv), c_eta)
+    if tm.nematic_stress or tm.anchoring_stress:
+        tau_ae = m.anchoring_ericksen_stress(Q, grad_phi, c, p.anchoring, m.THIRD_AXIS)
+        tau_n = m.nematic_stress(conc, Q, H, GQ, grad_phi, c, p.anchoring, m.THIRD_AXIS)
+        extra = [
+            [
+                (tau_n[i][j] - tau_ae[i][j] if tm.nematic_stress else 0.0)
+                + (tau_ae[i][j] if tm.anchoring_stress else 0.0)
+                for j in range(3)
+            ]
+            for i in range(3)
+        ]
+        tau = T.add(tau, extra)
+    form = T.ddot(tau, gradient(wv, geo, r)) - pr * _divergence(wv, geo, r)
+    gravity = (0.0, -c.g)
+    for j in range(2):
+        form += (rho * (accel[j] - gravity[j]) - srcs["v"][j]) * wv[j]
+        if tm.korteweg:
+            form -= mu * phi.dx(j) * wv[j]
+    form += -wq * (_divergence(v, geo, r) - srcs["p"])
+    # phase: eqs. (9), (10)
+    rate = bdf_rate(phi, one[2], two[2])
+    if tm.advect_phi:
+        rate = rate + v[0] * phi.dx(0) + v[1] * phi.dx(1)
+    form += (rate - srcs["phi"]) * psi + c.gamma * ufl.dot(ufl.grad(mu), ufl.grad(psi))
+    form += (mu - m.double_well_derivative(phi, c) - srcs["mu"]) * chi
+    form -= c.lam * ufl.dot(ufl.grad(phi), ufl.grad(chi))
+    # nematic: eq. (11) driven by the carried H, and eq. (12) for H
+    zeros = T.zeros()
+    anchor = c if tm.anchoring_field else c.with_(W=0.0)
+    local = m.molecular_field(conc, Q, grad_phi, zeros, anchor, p.anchoring, m.THIRD_AXIS)
+    flux = m.distortional_flux(conc, GQ, c)
+    S = m.corotation(Gv, Q, conc, c) if tm.corotation else zeros
+    h_adv = m.smoothed_heaviside(threshold.phi_c - phi, threshold.d) if threshold else 1.0
+    for i in range(3):
+        for j in range(3):
+            rate = bdf_rate(Q[i][j], Q1[i][j], Q2[i][j])
+            if tm.advect_Q:
+                rate = rate + h_adv * sum(v[k] * GQ[k][i][j] for k in range(2))
+            form += (rate - S[i][j] - c.Gamma * H[i][j] - srcs["Q"][i][j]) * Psi[i][j]
+            form += (H[i][j] - local[i][j] - srcs["H"][i][j]) * Phi[i][j]
+            form += sum(flux[k][i][j] * GPhi[k][i][j] for k in range(3))
+    dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": QUADRATURE_DEGREE})
+    return form * weight * dx
+
+
+def _exact(p: CoupledProblem, x, t) -> dict:
+    """The exact unknowns per field as lists of UFL expressions (Q, H: reduced components)."""
+    xa = [ufl.max_value(x[0], AXIS_OFFSET), x[1]] if p.geometry == "axisymmetric" else x
+    e = p.exact
+    out = {
+        "v": [compat.as_ufl(e["v"][k], xa, t) for k in range(2)],
+        "p": [compat.as_ufl(e["p"], xa, t)],
+        "phi": [compat.as_ufl(e["phi"], xa, t)],
+        "mu": [compat.as_ufl(e["mu"], xa, t)],
+    }
+    for name in ("Q", "H"):
+        frame = [compat.as_ufl(e[name][k], xa, t) for k in range(3)]
+        out[name] = list(reduced.unknown_components(frame, p.geometry))
+    return out
+
+
+def _sub_spaces(W):
+    """(field, component, sub-space, collapsed space, dofs in W) for every scalar component."""
+    out = []
+    for f, name in enumerate(FIELDS):
+        for k in range(COMPONENTS[name]):
+            sub = W.sub(f).sub(k) if COMPONENTS[name] > 1 else W.sub(f)
+            space, dofs = sub.collapse()
+            out.append((name, k, sub, space, np.asarray(dofs)))
+    return out
+
+
+def _boundary_conditions(p: CoupledProblem, W, exact, domain):
+    everywhere, outer, on_axis = compat.rectangle_boundary(domain, p.domain, p.geometry)
+    (_, a1), (_, b1) = p.domain
+    fdim = domain.topology.dim - 1
+    bcs, funcs = [], []
+    for name, k, sub, space, _ in _sub_spaces(W):
+        g = fem.Function(space)
+        if name == "p":
+            dofs = fem.locate_dofs_geometrical(
+                (sub, space), lambda X: np.isclose(X[0], a1) & np.isclose(X[1], b1)
+            )
+        else:
+            facets = everywhere if (on_axis and k in AXIS_ZERO.get(name, ())) else outer
+            dofs = fem.locate_dofs_topological((sub, space), fdim, facets)
+        bcs.append(fem.dirichletbc(g, dofs, sub))
+        funcs.append((g, fem.Expression(exact[name][k], space.element.interpolation_points())))
+
+    def update():
+        for g, expr in funcs:
+            g.interpolate(expr)
+
+    return bcs, update
+
+
+def _fill(U, W, exact) -> None:
+    for name, k, _, space, dofs in _sub_spaces(W):
+        f = fem.Function(space)
+        f.interpolate(fem.Expression(exact[name][k], space.element.interpolation_points()))
+        U.x.array[dofs] = f.x.array
+    U.x.scatter_forward()
+
+
+def _errors(U, p: CoupledProblem, x, exact) -> dict:
+    weight = 2 * math.pi * x[0] if p.geometry == "axisymmetric" else 1.0
+    dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": 10})
+
+    def integral(expr):
+        return compat.assemble_scalar(expr * weight * dx)
+
+    parts = ufl.split(U)
+    out = {}
+    for name in ("v", "phi", "mu", "Q", "H"):
+        num, ex = _components(parts, name), exact[name]
+        if name in ("Q", "H"):  # the reduced-frame components, as the protocol measures them
+            num, ex = (list(reduced.frame_components(u, p.geometry)) for u in (num, ex))
+        err = [a - b for a, b in zip(num, ex)]
+        out[(name, "L2")] = math.sqrt(integral(sum(e * e for e in err)))
+        out[(name, "H1")] = math.sqrt(integral(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in err)))
+    e = parts[1] - exact["p"][0]
+    mean = integral(e) / integral(1.0 + 0.0 * x[0])
+    out[("p", "L2")] = math.sqrt(integral((e - mean) * (e - mean)))
+    return out
+
+
+def solve(problem: CoupledProblem) -> CoupledResult:
+    start = time.perf_counter()
+    p = problem
+    _check(p)
+    comm = MPI.COMM_WORLD
+    domain = compat.rectangle(comm, p.domain, p.cells_per_side)
+    W = mixed_space(domain)
+    U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
+    x = ufl.SpatialCoordinate(domain)
+    t = fem.Constant(domain, PETSc.ScalarType(p.t0))
+    dt = fem.Constant(domain, PETSc.ScalarType(p.dt))
+    order = 1 if p.scheme == "BDF1" else 2
+    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (*bdf.weights(order), 0.0)[:3]]
+    s = p.sources
+    zero3 = [[0.0] * 3 for _ in range(3)]
+
+    def tensor_source(name):
+        if name not in s:
+            return zero3
+        return [[compat.as_ufl(s[name][i][j], x, t) for j in range(3)] for i in range(3)]
+
+    srcs = {
+        "v": [compat.as_ufl(s["v"][k], x, t) if "v" in s else 0.0 for k in range(2)],
+        **{k: compat.as_ufl(s[k], x, t) if k in s else 0.0 for k in ("p", "phi", "mu")},
+        "Q": tensor_source("Q"),
+        "H": tensor_source("H"),
+    }
+    F = residual(U, U1, U2, ufl.TestFunctions(W), p, dt, a, srcs, x)
+    exact = _exact(p, x, t)
+    bcs, update = _boundary_conditions(p, W, exact, domain)
+    newton = compat.newton_solver(comm, F, U, bcs)
+
+    def fill(V, time_value):
+        t.value = time_value
+        _fill(V, W, exact)
+
+    def update_at(time_value):
+        t.value = time_value
+        update()
+
+    time_now, steps, iterations = marching.march(p, U, U1, U2, fill, update_at, newton, "full model")
+    t.value = time_now
+    return marching.result(p, W, _errors(U, p, x, exact), steps, iterations, start)
