@@ -338,11 +338,9 @@ def test_nematic_order_under_mpi_matches_serial(tmp_path):
 def test_full_model_agrees_with_skfem(scene):
     """The full model on dolfinx (one mixed space with the carried H, the nematic and anchoring
     stresses) against scikit-fem on the same meshes, with the nematic stress alone, the anchoring
-    stress alone and every term with BDF2: the judged fields' errors (v, p, phi, mu, Q) agree to
-    1e-4 (measured: 2e-5 at most). H, reported and not judged by mms-full, agrees to 1e-4 in the
-    planar geometry; axisymmetric it differs by 5.6e-4 at 4 cells per side (1.8e-3 at 8, 4.6e-2
-    at 16 with every term off, while v and Q agree to 1e-8): an open discrepancy of the two
-    implementations (docs/dolfinx.md), bounded here at 1e-3 so that it cannot grow unseen."""
+    stress alone and every term with BDF2: every field's errors agree to 1e-4 (measured: 9e-5 at
+    most, in H). This comparison found the axis values of h0 = (H_rr - H_thth)/2 taken from the
+    exact H at r = 1e-7, round-off of order 1e-3 where the exact value is 0 (docs/dolfinx.md)."""
     from lcverify.protocol import load
 
     s = get(scene)
@@ -352,8 +350,7 @@ def test_full_model_agrees_with_skfem(scene):
         k = load("reference_solver.skfem.mms_full:solve")(prob)
         assert d.dofs == k.dofs and d.steps == k.steps
         for key, value in k.errors.items():
-            rel = 1e-3 if (key[0] == "H" and s.geometry == "axisymmetric") else 1e-4
-            assert d.errors[key] == pytest.approx(value, rel=rel), (config, key)
+            assert d.errors[key] == pytest.approx(value, rel=1e-4), (config, key)
 
 
 def test_full_model_refuses_the_segregated_scheme():
@@ -363,3 +360,19 @@ def test_full_model_refuses_the_segregated_scheme():
     prob = s._problem(s.time_solution, "all", 2, "BDF1", 0.5, 0.5, coupling="segregated")
     with pytest.raises(ValueError, match="monolithic"):
         load("reference_solver.dolfinx.full:solve")(prob)
+
+
+FULL_SCRIPT = Q_SCRIPT.replace("reference_solver.dolfinx.nematic", "reference_solver.dolfinx.full").replace(
+    "mms-q-axi", "mms-full-axi"
+)
+
+
+@pytest.mark.mpi
+def test_full_model_under_mpi_matches_serial(tmp_path):
+    out = {
+        n: dict(kv.split("=") for kv in text.split())
+        for n, text in _result_lines(tmp_path, "full.py", FULL_SCRIPT).items()
+    }
+    assert out[1]["dofs"] == out[2]["dofs"]
+    for key, serial in out[1].items():
+        assert float(out[2][key]) == pytest.approx(float(serial), rel=1e-9), key

@@ -19,9 +19,10 @@ auxiliary equation). With tau = -p I + 2 eta(phi) D + (tau_n - tau_ae) [nematic_
 all weighted by w = 1 or 2 pi r; grad of a test vector or tensor carries its axisymmetric hoop
 entries (:func:`chns.gradient`, :func:`nematic.tensor_of`). Every coefficient function is
 lcverify.model's on UFL expressions. Dirichlet data from the exact solution on the boundary;
-on the axis only v_r, q0, q1, h0, h1 (zero there); the pressure at the corner (a1, b1). The exact
-H divides by r (its hoop terms): it is taken at r = max(r, 1e-7), as scikit-fem does on the
-axis. BDF1/BDF2 with a constant step, Newton with the UFL Jacobian and MUMPS.
+on the axis only v_r, q0, q1, h0, h1, zero there by symmetry; the pressure at the corner (a1, b1).
+The exact H divides by r (its hoop terms): it is taken at r = max(r, 1e-7), as scikit-fem does
+on the axis, except for the components that vanish there (evaluated at r = 1e-7, h0 would be a
+difference of O(1) hoop terms divided by r^2: round-off of order 1e-3). BDF1/BDF2 with a constant step, Newton with the UFL Jacobian and MUMPS.
 """
 
 from __future__ import annotations
@@ -174,6 +175,10 @@ def _exact(p: CoupledProblem, x, t) -> dict:
     for name in ("Q", "H"):
         frame = [compat.as_ufl(e[name][k], xa, t) for k in range(3)]
         out[name] = list(reduced.unknown_components(frame, p.geometry))
+    if p.geometry == "axisymmetric":  # zero on the axis by symmetry, not the round-off of r = 1e-7
+        for name, comps in AXIS_ZERO.items():
+            for k in comps:
+                out[name][k] = ufl.conditional(ufl.lt(x[0], AXIS_OFFSET), 0.0, out[name][k])
     return out
 
 

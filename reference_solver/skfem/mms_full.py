@@ -123,12 +123,16 @@ def solve(problem: CoupledProblem) -> CoupledResult:
 def _nodal(S, name, fn, t, geometry):
     """The Lagrange interpolant of an exact field. Axisymmetric expressions may divide by r
     (hoop terms of H, finite in the limit): on the axis they are taken at r = 1e-7 instead,
-    where the O(r^2) error is far below any discretisation error measured here."""
+    except the components that vanish there by symmetry (``AXIS_ZERO``: v_r, q0, q1, h0, h1),
+    which are set to zero. Evaluated at r = 1e-7, h0 = (H_rr - H_thth)/2 is a difference of
+    O(1) hoop terms divided by r^2: 1.4e-3 instead of 0 in mms-full-axi (round-off)."""
     b = S.bases[name]
     x0 = b.doflocs[0]
-    if geometry == K.AXISYMMETRIC:
-        x0 = np.where(x0 == 0.0, 1e-7, x0)
+    on_axis = (x0 == 0.0) if geometry == K.AXISYMMETRIC else np.zeros(x0.shape, dtype=bool)
+    x0 = np.where(on_axis, 1e-7, x0)
     out = np.broadcast_to(np.asarray(fn(x0, b.doflocs[1], t), dtype=float), (b.N,)).copy()
+    if name in AXIS_ZERO:
+        out[on_axis] = 0.0
     if not np.all(np.isfinite(out)):
         raise ValueError(f"exact {name} is not finite at some nodes (t = {t:g})")
     return out
