@@ -22,7 +22,8 @@ lcverify.model's on UFL expressions. Dirichlet data from the exact solution on t
 on the axis only v_r, q0, q1, h0, h1, zero there by symmetry; the pressure at the corner (a1, b1).
 The exact H divides by r (its hoop terms): it is taken at r = max(r, 1e-7), as scikit-fem does
 on the axis, except for the components that vanish there (evaluated at r = 1e-7, h0 would be a
-difference of O(1) hoop terms divided by r^2: round-off of order 1e-3). BDF1/BDF2 with a constant step, Newton with the UFL Jacobian and MUMPS.
+difference of O(1) hoop terms divided by r^2: round-off of order 1e-3). BDF1/BDF2 with a
+constant step, Newton with the UFL Jacobian and MUMPS.
 """
 
 from __future__ import annotations
