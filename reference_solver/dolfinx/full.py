@@ -35,7 +35,6 @@ import numpy as np
 import ufl
 from dolfinx import fem
 from mpi4py import MPI
-from petsc4py import PETSc
 
 from lcverify import model as m
 from lcverify.model import tensor as T
@@ -43,7 +42,7 @@ from lcverify.protocol import CoupledProblem, CoupledResult
 from reference_solver.dolfinx import compat, marching
 from reference_solver.dolfinx.chns import _divergence, gradient
 from reference_solver.dolfinx.nematic import tensor_of
-from reference_solver.skfem import bdf, reduced
+from reference_solver.skfem import reduced
 
 MODULES = {"flow", "phase", "nematic"}
 #: the sub-spaces of the mixed space, and the scalar components of each
@@ -252,15 +251,7 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     start = time.perf_counter()
     p = problem
     _check(p)
-    comm = MPI.COMM_WORLD
-    domain = compat.rectangle(comm, p.domain, p.cells_per_side)
-    W = mixed_space(domain)
-    U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
-    x = ufl.SpatialCoordinate(domain)
-    t = fem.Constant(domain, PETSc.ScalarType(p.t0))
-    dt = fem.Constant(domain, PETSc.ScalarType(p.dt))
-    order = 1 if p.scheme == "BDF1" else 2
-    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (*bdf.weights(order), 0.0)[:3]]
+    W, (U, U1, U2), x, t, dt, a = marching.setup(p, mixed_space)
     s = p.sources
     zero3 = [[0.0] * 3 for _ in range(3)]
 
@@ -277,17 +268,9 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     }
     F = residual(U, U1, U2, ufl.TestFunctions(W), p, dt, a, srcs, x)
     exact = _exact(p, x, t)
-    bcs, update = _boundary_conditions(p, W, exact, domain)
-    newton = compat.newton_solver(comm, F, U, bcs)
-
-    def fill(V, time_value):
-        t.value = time_value
-        _fill(V, W, exact)
-
-    def update_at(time_value):
-        t.value = time_value
-        update()
-
-    time_now, steps, iterations = marching.march(p, U, U1, U2, fill, update_at, newton, "full model")
-    t.value = time_now
+    bcs, update = _boundary_conditions(p, W, exact, W.mesh)
+    newton = compat.newton_solver(MPI.COMM_WORLD, F, U, bcs)
+    steps, iterations = marching.march_with_clock(
+        p, U, U1, U2, t, lambda V: _fill(V, W, exact), update, newton, "full model"
+    )
     return marching.result(p, W, _errors(U, p, x, exact), steps, iterations, start)

@@ -5,7 +5,46 @@ from __future__ import annotations
 
 import time
 
+import ufl
+from dolfinx import fem
+from mpi4py import MPI
+from petsc4py import PETSc
+
 from lcverify.protocol import CoupledProblem, CoupledResult
+from reference_solver.dolfinx import compat
+from reference_solver.skfem import bdf
+
+
+def setup(p: CoupledProblem, make_space):
+    """(W, (U, U1, U2), x, t, dt, a) for a problem on its rectangle: the space
+    ``make_space(domain)``, the unknown and its two previous steps, the spatial coordinate, the
+    time and the step as Constants, and the BDF weights (a0, a1, a2) of the scheme as Constants
+    (the rate is (a0 U + a1 U1 + a2 U2) / dt)."""
+    domain = compat.rectangle(MPI.COMM_WORLD, p.domain, p.cells_per_side)
+    W = make_space(domain)
+    x = ufl.SpatialCoordinate(domain)
+    t = fem.Constant(domain, PETSc.ScalarType(p.t0))
+    dt = fem.Constant(domain, PETSc.ScalarType(p.dt))
+    order = 1 if p.scheme == "BDF1" else 2
+    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (*bdf.weights(order), 0.0)[:3]]
+    return W, (fem.Function(W), fem.Function(W), fem.Function(W)), x, t, dt, a
+
+
+def march_with_clock(p: CoupledProblem, U, U1, U2, t, fill, update, newton, label: str):
+    """:func:`march` for solvers whose exact fields read the time Constant ``t``: it is set
+    before ``fill(V)`` and ``update()``; left at the final time."""
+
+    def fill_at(V, time_value):
+        t.value = time_value
+        fill(V)
+
+    def update_at(time_value):
+        t.value = time_value
+        update()
+
+    time_now, steps, iterations = march(p, U, U1, U2, fill_at, update_at, newton, label)
+    t.value = time_now
+    return steps, iterations
 
 
 def march(p: CoupledProblem, U, U1, U2, fill, update, newton, label: str):

@@ -33,13 +33,12 @@ import numpy as np
 import ufl
 from dolfinx import fem
 from mpi4py import MPI
-from petsc4py import PETSc
 
 from lcverify import model as m
 from lcverify.model import tensor as T
 from lcverify.protocol import CoupledProblem, CoupledResult
 from reference_solver.dolfinx import compat, marching
-from reference_solver.skfem import bdf, reduced
+from reference_solver.skfem import reduced
 
 MODULES = {"nematic"}
 PRESCRIBED = {"phi", "v"}
@@ -48,6 +47,11 @@ AXIS_ZERO = (0, 1)
 #: quadrature of the weak form, as scikit-fem's (intorder 6): the thresholding's clip has kinks, and
 #: their quadrature error (2e-3 of the Q error at h = 1/8 with degree 8) would hide a real difference
 QUADRATURE_DEGREE = 6
+
+
+def q_space(domain):
+    """Q's three reduced components, P2 each, in one blocked space."""
+    return fem.FunctionSpace(domain, ufl.VectorElement("CG", domain.ufl_cell(), 2, dim=3))
 
 
 def _check(p: CoupledProblem) -> None:
@@ -155,28 +159,12 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     start = time.perf_counter()
     p = problem
     _check(p)
-    comm = MPI.COMM_WORLD
-    domain = compat.rectangle(comm, p.domain, p.cells_per_side)
-    W = fem.FunctionSpace(domain, ufl.VectorElement("CG", domain.ufl_cell(), 2, dim=3))
-    U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
-    x = ufl.SpatialCoordinate(domain)
-    t = fem.Constant(domain, PETSc.ScalarType(p.t0))
-    dt = fem.Constant(domain, PETSc.ScalarType(p.dt))
-    order = 1 if p.scheme == "BDF1" else 2
-    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (*bdf.weights(order), 0.0)[:3]]
+    W, (U, U1, U2), x, t, dt, a = marching.setup(p, q_space)
     F = residual(U, U1, U2, ufl.TestFunction(W), p, dt, a, t, x)
     exact = _exact_components(p, x, t)
-    bcs, update = _boundary_conditions(p, W, exact, domain)
-    newton = compat.newton_solver(comm, F, U, bcs)
-
-    def fill(V, time_value):
-        t.value = time_value
-        _fill(V, W, exact)
-
-    def update_at(time_value):
-        t.value = time_value
-        update()
-
-    time_now, steps, iterations = marching.march(p, U, U1, U2, fill, update_at, newton, "nematic")
-    t.value = time_now
+    bcs, update = _boundary_conditions(p, W, exact, W.mesh)
+    newton = compat.newton_solver(MPI.COMM_WORLD, F, U, bcs)
+    steps, iterations = marching.march_with_clock(
+        p, U, U1, U2, t, lambda V: _fill(V, W, exact), update, newton, "nematic"
+    )
     return marching.result(p, W, _errors(U, p, x, t), steps, iterations, start)
