@@ -199,29 +199,6 @@ def test_chns_refuses_what_it_does_not_solve():
         load("reference_solver.dolfinx.chns:solve")(s._problem(s.space_solution, "all", 2, "BDF1", 0.5, 0.5))
 
 
-CHNS_SCRIPT = """
-from mpi4py import MPI
-from lcverify.scenes import get
-from reference_solver.dolfinx.chns import solve
-s = get("mms-chns-axi")
-r = solve(s._problem(s.space_solution, "all", 8, "BDF1", 0.5, 0.5))
-if MPI.COMM_WORLD.rank == 0:
-    pairs = " ".join(f"{k[0]}-{k[1]}={v!r}" for k, v in sorted(r.errors.items()))
-    print(f"RESULT {pairs} dofs={r.dofs}")
-"""
-
-
-@pytest.mark.mpi
-def test_chns_under_mpi_matches_serial(tmp_path):
-    out = {
-        n: dict(kv.split("=") for kv in text.split())
-        for n, text in _result_lines(tmp_path, "chns.py", CHNS_SCRIPT).items()
-    }
-    assert out[1]["dofs"] == out[2]["dofs"]
-    for key, serial in out[1].items():
-        assert float(out[2][key]) == pytest.approx(float(serial), rel=1e-9), key
-
-
 SMALL_DROP = ("planar", 0.1, 1.0, 0.08, 0.08**2, 0.0, 1.0, (), 4.0, 1.5)
 
 
@@ -311,29 +288,6 @@ def test_piecewise_sources_become_ufl_conditionals():
         compat.sympy_to_ufl(sp.gamma(s), {s: ufl.SpatialCoordinate(fine)[0]})
 
 
-Q_SCRIPT = """
-from mpi4py import MPI
-from lcverify.scenes import get
-from reference_solver.dolfinx.nematic import solve
-s = get("mms-q-axi")
-r = solve(s._problem(s.space_solution, "all", 8, "BDF2", 0.25, 0.5))
-if MPI.COMM_WORLD.rank == 0:
-    pairs = " ".join(f"{k[0]}-{k[1]}={v!r}" for k, v in sorted(r.errors.items()))
-    print(f"RESULT {pairs} dofs={r.dofs}")
-"""
-
-
-@pytest.mark.mpi
-def test_nematic_order_under_mpi_matches_serial(tmp_path):
-    out = {
-        n: dict(kv.split("=") for kv in text.split())
-        for n, text in _result_lines(tmp_path, "q.py", Q_SCRIPT).items()
-    }
-    assert out[1]["dofs"] == out[2]["dofs"]
-    for key, serial in out[1].items():
-        assert float(out[2][key]) == pytest.approx(float(serial), rel=1e-9), key
-
-
 @pytest.mark.parametrize("scene", ["mms-full-planar", "mms-full-axi"])
 def test_full_model_agrees_with_skfem(scene):
     """The full model on dolfinx (one mixed space with the carried H, the nematic and anchoring
@@ -362,16 +316,33 @@ def test_full_model_refuses_the_segregated_scheme():
         load("reference_solver.dolfinx.full:solve")(prob)
 
 
-FULL_SCRIPT = Q_SCRIPT.replace("reference_solver.dolfinx.nematic", "reference_solver.dolfinx.full").replace(
-    "mms-q-axi", "mms-full-axi"
-)
+COUPLED_SCRIPT = """
+from mpi4py import MPI
+from lcverify.scenes import get
+from reference_solver.dolfinx.{module} import solve
+s = get("{scene}")
+r = solve(s._problem(s.space_solution, "all", 8, "{scheme}", {dt}, 0.5))
+if MPI.COMM_WORLD.rank == 0:
+    pairs = " ".join(f"{{k[0]}}-{{k[1]}}={{v!r}}" for k, v in sorted(r.errors.items()))
+    print(f"RESULT {{pairs}} dofs={{r.dofs}}")
+"""
 
 
 @pytest.mark.mpi
-def test_full_model_under_mpi_matches_serial(tmp_path):
+@pytest.mark.parametrize(
+    "module, scene, scheme, dt",
+    [
+        ("chns", "mms-chns-axi", "BDF1", 0.5),
+        ("nematic", "mms-q-axi", "BDF2", 0.25),
+        ("full", "mms-full-axi", "BDF2", 0.25),
+    ],
+)
+def test_coupled_mms_under_mpi_matches_serial(tmp_path, module, scene, scheme, dt):
+    """Every error and the DOF count of a coupled MMS problem are the same on 2 processes as on 1."""
+    script = COUPLED_SCRIPT.format(module=module, scene=scene, scheme=scheme, dt=dt)
     out = {
         n: dict(kv.split("=") for kv in text.split())
-        for n, text in _result_lines(tmp_path, "full.py", FULL_SCRIPT).items()
+        for n, text in _result_lines(tmp_path, "mms.py", script).items()
     }
     assert out[1]["dofs"] == out[2]["dofs"]
     for key, serial in out[1].items():
