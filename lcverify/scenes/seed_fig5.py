@@ -77,7 +77,7 @@ class ElastocapillaryScaling(Scene):
     geometry = "planar"
     max_level = 2
     problem_kind = "nematic_drop"
-    #: a sweep of twelve seed-case runs (about an hour on two cores): not in the quick suite
+    #: twelve seed-case runs (about 50 min wall, the two geometries side by side): not in the quick suite
     quick = False
 
     def __init__(self):
