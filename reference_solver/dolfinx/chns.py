@@ -30,14 +30,12 @@ import numpy as np
 import ufl
 from dolfinx import fem
 from mpi4py import MPI
-from petsc4py import PETSc
 
 from lcverify import model as m
 from lcverify.model import axisymmetric as ax
 from lcverify.model import tensor as T
 from lcverify.protocol import CoupledProblem, CoupledResult
 from reference_solver.dolfinx import compat, marching
-from reference_solver.skfem import bdf
 
 MODULES = {"flow", "phase"}
 
@@ -192,9 +190,7 @@ def _errors(U, exact: _Exact, p: CoupledProblem, x) -> dict:
         e = field - ex[name]
         out[(name, "L2")] = math.sqrt(integral(e * e))
         out[(name, "H1")] = math.sqrt(integral(ufl.dot(ufl.grad(e), ufl.grad(e))))
-    e = pr - ex["p"]
-    mean = integral(e) / integral(1.0 + 0.0 * x[0])
-    out[("p", "L2")] = math.sqrt(integral((e - mean) * (e - mean)))
+    out[("p", "L2")] = marching.mean_free_l2(integral, pr - ex["p"], x)
     return out
 
 
@@ -202,15 +198,8 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     start = time.perf_counter()
     p = problem
     _check(p)
-    comm = MPI.COMM_WORLD
-    domain = compat.rectangle(comm, p.domain, p.cells_per_side)
-    W = mixed_space(domain)
-    U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
-    x = ufl.SpatialCoordinate(domain)
-    t = fem.Constant(domain, PETSc.ScalarType(p.t0))
-    dt = fem.Constant(domain, PETSc.ScalarType(p.dt))
-    order = 1 if p.scheme == "BDF1" else 2
-    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (*bdf.weights(order), 0.0)[:3]]
+    W, (U, U1, U2), x, t, dt, a = marching.setup(p, mixed_space)
+    domain = W.mesh
     s = p.sources
     srcs = {
         "v": [compat.as_ufl(s["v"][k], x, t) if "v" in s else 0.0 for k in range(2)],
@@ -220,7 +209,7 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     exact = _Exact(p, W, x, t)
     bcs, update = _boundary_conditions(p, exact, domain)
 
-    newton = compat.newton_solver(comm, F, U, bcs)
+    newton = compat.newton_solver(MPI.COMM_WORLD, F, U, bcs)
 
     def update_at(time_value):
         update(time_value)  # also sets t for the sources

@@ -241,9 +241,7 @@ def _errors(U, p: CoupledProblem, x, exact) -> dict:
         err = [a - b for a, b in zip(num, ex)]
         out[(name, "L2")] = math.sqrt(integral(sum(e * e for e in err)))
         out[(name, "H1")] = math.sqrt(integral(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in err)))
-    e = parts[1] - exact["p"][0]
-    mean = integral(e) / integral(1.0 + 0.0 * x[0])
-    out[("p", "L2")] = math.sqrt(integral((e - mean) * (e - mean)))
+    out[("p", "L2")] = marching.mean_free_l2(integral, parts[1] - exact["p"][0], x)
     return out
 
 

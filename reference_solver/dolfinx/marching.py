@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 
 import ufl
@@ -85,3 +86,10 @@ def result(p: CoupledProblem, W, errors: dict, steps: int, iterations: int, star
         "mumps (PETSc)",
         time.perf_counter() - start,
     )
+
+
+def mean_free_l2(integral, e, x) -> float:
+    """The L2 norm of e minus its mean (the pressure error: p is fixed only up to a constant);
+    ``integral(expr)`` integrates with the problem's weight."""
+    mean = integral(e) / integral(1.0 + 0.0 * x[0])
+    return math.sqrt(integral((e - mean) * (e - mean)))
