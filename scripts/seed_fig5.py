@@ -41,9 +41,10 @@ def points(sweep_dir: Path) -> pd.DataFrame:
 
 
 def fit(df: pd.DataFrame) -> dict:
-    x, y = df.l_ec.values, df.b_minus_a.values
-    k = float(np.dot(x, y) / np.dot(x, x))
-    rms = float(np.sqrt(np.mean((y - k * x) ** 2)) / np.max(y))
+    """The least-squares line through the origin of the seed-fig5-* scenes."""
+    from lcverify.scenes.seed_fig5 import proportional_fit
+
+    k, rms = proportional_fit(df.l_ec.values, df.b_minus_a.values)
     return {"slope": k, "rms_over_max": rms}
 
 

@@ -183,13 +183,9 @@ def _errors(U, exact: _Exact, p: CoupledProblem, x) -> dict:
 
     ex = exact.ufl
     out = {}
-    ev = [v[k] - ex["v"][k] for k in range(2)]
-    out[("v", "L2")] = math.sqrt(integral(sum(e * e for e in ev)))
-    out[("v", "H1")] = math.sqrt(integral(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in ev)))
+    out[("v", "L2")], out[("v", "H1")] = marching.l2_h1(integral, [v[k] - ex["v"][k] for k in range(2)])
     for name, field in (("phi", phi), ("mu", mu)):
-        e = field - ex[name]
-        out[(name, "L2")] = math.sqrt(integral(e * e))
-        out[(name, "H1")] = math.sqrt(integral(ufl.dot(ufl.grad(e), ufl.grad(e))))
+        out[(name, "L2")], out[(name, "H1")] = marching.l2_h1(integral, [field - ex[name]])
     out[("p", "L2")] = marching.mean_free_l2(integral, pr - ex["p"], x)
     return out
 

@@ -31,7 +31,6 @@ from __future__ import annotations
 import math
 import time
 
-import numpy as np
 import ufl
 from dolfinx import fem
 from mpi4py import MPI
@@ -182,49 +181,6 @@ def _exact(p: CoupledProblem, x, t) -> dict:
     return out
 
 
-def _sub_spaces(W):
-    """(field, component, sub-space, collapsed space, dofs in W) for every scalar component."""
-    out = []
-    for f, name in enumerate(FIELDS):
-        for k in range(COMPONENTS[name]):
-            sub = W.sub(f).sub(k) if COMPONENTS[name] > 1 else W.sub(f)
-            space, dofs = sub.collapse()
-            out.append((name, k, sub, space, np.asarray(dofs)))
-    return out
-
-
-def _boundary_conditions(p: CoupledProblem, W, exact, domain):
-    everywhere, outer, on_axis = compat.rectangle_boundary(domain, p.domain, p.geometry)
-    (_, a1), (_, b1) = p.domain
-    fdim = domain.topology.dim - 1
-    bcs, funcs = [], []
-    for name, k, sub, space, _ in _sub_spaces(W):
-        g = fem.Function(space)
-        if name == "p":
-            dofs = fem.locate_dofs_geometrical(
-                (sub, space), lambda X: np.isclose(X[0], a1) & np.isclose(X[1], b1)
-            )
-        else:
-            facets = everywhere if (on_axis and k in AXIS_ZERO.get(name, ())) else outer
-            dofs = fem.locate_dofs_topological((sub, space), fdim, facets)
-        bcs.append(fem.dirichletbc(g, dofs, sub))
-        funcs.append((g, fem.Expression(exact[name][k], space.element.interpolation_points())))
-
-    def update():
-        for g, expr in funcs:
-            g.interpolate(expr)
-
-    return bcs, update
-
-
-def _fill(U, W, exact) -> None:
-    for name, k, _, space, dofs in _sub_spaces(W):
-        f = fem.Function(space)
-        f.interpolate(fem.Expression(exact[name][k], space.element.interpolation_points()))
-        U.x.array[dofs] = f.x.array
-    U.x.scatter_forward()
-
-
 def _errors(U, p: CoupledProblem, x, exact) -> dict:
     weight = 2 * math.pi * x[0] if p.geometry == "axisymmetric" else 1.0
     dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": 10})
@@ -238,9 +194,7 @@ def _errors(U, p: CoupledProblem, x, exact) -> dict:
         num, ex = _components(parts, name), exact[name]
         if name in ("Q", "H"):  # the reduced-frame components, as the protocol measures them
             num, ex = (list(reduced.frame_components(u, p.geometry)) for u in (num, ex))
-        err = [a - b for a, b in zip(num, ex)]
-        out[(name, "L2")] = math.sqrt(integral(sum(e * e for e in err)))
-        out[(name, "H1")] = math.sqrt(integral(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in err)))
+        out[(name, "L2")], out[(name, "H1")] = marching.l2_h1(integral, [a - b for a, b in zip(num, ex)])
     out[("p", "L2")] = marching.mean_free_l2(integral, parts[1] - exact["p"][0], x)
     return out
 
@@ -266,9 +220,10 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     }
     F = residual(U, U1, U2, ufl.TestFunctions(W), p, dt, a, srcs, x)
     exact = _exact(p, x, t)
-    bcs, update = _boundary_conditions(p, W, exact, W.mesh)
+    components = marching.component_spaces(W, [(name, COMPONENTS[name]) for name in FIELDS])
+    bcs, update = marching.exact_dirichlet(p, components, exact, AXIS_ZERO, pinned=("p",))
     newton = compat.newton_solver(MPI.COMM_WORLD, F, U, bcs)
     steps, iterations = marching.march_with_clock(
-        p, U, U1, U2, t, lambda V: _fill(V, W, exact), update, newton, "full model"
+        p, U, U1, U2, t, lambda V: marching.fill_exact(V, components, exact), update, newton, "full model"
     )
     return marching.result(p, W, _errors(U, p, x, exact), steps, iterations, start)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import time
 
+import numpy as np
 import ufl
 from dolfinx import fem
 from mpi4py import MPI
@@ -93,3 +94,65 @@ def mean_free_l2(integral, e, x) -> float:
     ``integral(expr)`` integrates with the problem's weight."""
     mean = integral(e) / integral(1.0 + 0.0 * x[0])
     return math.sqrt(integral((e - mean) * (e - mean)))
+
+
+def component_spaces(W, layout):
+    """(name, k, sub-space, collapsed space, dofs in W) for every scalar component of W.
+    ``layout``: (name, number of components) per sub-space of a mixed W; a single entry for a
+    blocked space, whose components are W's own sub-spaces."""
+    out = []
+    for f, (name, n) in enumerate(layout):
+        for k in range(n):
+            if len(layout) == 1:
+                sub = W.sub(k)
+            else:
+                sub = W.sub(f).sub(k) if n > 1 else W.sub(f)
+            space, dofs = sub.collapse()
+            out.append((name, k, sub, space, np.asarray(dofs)))
+    return out
+
+
+def exact_dirichlet(p: CoupledProblem, components, exact: dict, axis_zero: dict, pinned=()):
+    """(bcs, update()): each component Dirichlet on the rectangle's boundary with the values of
+    ``exact[name][k]`` (UFL); on the axis only the components in ``axis_zero[name]``; a field
+    named in ``pinned`` only at the corner (a1, b1). ``update()`` re-interpolates the data (after
+    the time Constant has changed)."""
+    domain = components[0][2].mesh
+    everywhere, outer, on_axis = compat.rectangle_boundary(domain, p.domain, p.geometry)
+    (_, a1), (_, b1) = p.domain
+    fdim = domain.topology.dim - 1
+    bcs, funcs = [], []
+    for name, k, sub, space, _ in components:
+        g = fem.Function(space)
+        if name in pinned:
+            dofs = fem.locate_dofs_geometrical(
+                (sub, space), lambda X: np.isclose(X[0], a1) & np.isclose(X[1], b1)
+            )
+        else:
+            facets = everywhere if (on_axis and k in axis_zero.get(name, ())) else outer
+            dofs = fem.locate_dofs_topological((sub, space), fdim, facets)
+        bcs.append(fem.dirichletbc(g, dofs, sub))
+        funcs.append((g, fem.Expression(exact[name][k], space.element.interpolation_points())))
+
+    def update():
+        for g, expr in funcs:
+            g.interpolate(expr)
+
+    return bcs, update
+
+
+def fill_exact(U, components, exact: dict) -> None:
+    """U = the interpolant of ``exact[name][k]`` in every component (at the current time)."""
+    for name, k, _, space, dofs in components:
+        f = fem.Function(space)
+        f.interpolate(fem.Expression(exact[name][k], space.element.interpolation_points()))
+        U.x.array[dofs] = f.x.array
+    U.x.scatter_forward()
+
+
+def l2_h1(integral, errors) -> tuple[float, float]:
+    """(L2, H1-seminorm) of the components ``errors`` (UFL), summed: sqrt(integral(sum e^2)) and
+    sqrt(integral(sum |grad e|^2))."""
+    l2 = integral(sum(e * e for e in errors))
+    h1 = integral(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in errors))
+    return math.sqrt(l2), math.sqrt(h1)

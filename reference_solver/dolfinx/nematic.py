@@ -29,7 +29,6 @@ from __future__ import annotations
 import math
 import time
 
-import numpy as np
 import ufl
 from dolfinx import fem
 from mpi4py import MPI
@@ -113,46 +112,15 @@ def _exact_components(p: CoupledProblem, x, t):
     return list(reduced.unknown_components(frame, p.geometry))
 
 
-def _boundary_conditions(p: CoupledProblem, W, exact, domain):
-    """(bcs, update(t)): exact values on the boundary; on the axis only q0, q1 (zero there)."""
-    everywhere, outer, on_axis = compat.rectangle_boundary(domain, p.domain, p.geometry)
-    fdim = domain.topology.dim - 1
-    bcs, funcs = [], []
-    for k in range(3):
-        sub = W.sub(k)
-        space, _ = sub.collapse()
-        g = fem.Function(space)
-        facets = everywhere if (on_axis and k in AXIS_ZERO) else outer
-        dofs = fem.locate_dofs_topological((sub, space), fdim, facets)
-        bcs.append(fem.dirichletbc(g, dofs, sub))
-        funcs.append((g, fem.Expression(exact[k], space.element.interpolation_points())))
-
-    def update():
-        for g, expr in funcs:
-            g.interpolate(expr)
-
-    return bcs, update
-
-
-def _fill(U, W, exact) -> None:
-    """U = the interpolant of the exact components (at the current value of t)."""
-    for k in range(3):
-        space, dofs = W.sub(k).collapse()
-        f = fem.Function(space)
-        f.interpolate(fem.Expression(exact[k], space.element.interpolation_points()))
-        U.x.array[np.asarray(dofs)] = f.x.array
-    U.x.scatter_forward()
-
-
 def _errors(U, p: CoupledProblem, x, t) -> dict:
     weight = 2 * math.pi * x[0] if p.geometry == "axisymmetric" else 1.0
     dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": 10})
     num = reduced.frame_components([U[k] for k in range(3)], p.geometry)
     ex = [compat.as_ufl(p.exact["Q"][k], x, t) for k in range(3)]
-    err = [num[k] - ex[k] for k in range(3)]
-    l2 = compat.assemble_scalar(sum(e * e for e in err) * weight * dx)
-    h1 = compat.assemble_scalar(sum(ufl.dot(ufl.grad(e), ufl.grad(e)) for e in err) * weight * dx)
-    return {("Q", "L2"): math.sqrt(l2), ("Q", "H1"): math.sqrt(h1)}
+    l2, h1 = marching.l2_h1(
+        lambda e: compat.assemble_scalar(e * weight * dx), [a - b for a, b in zip(num, ex)]
+    )
+    return {("Q", "L2"): l2, ("Q", "H1"): h1}
 
 
 def solve(problem: CoupledProblem) -> CoupledResult:
@@ -161,10 +129,11 @@ def solve(problem: CoupledProblem) -> CoupledResult:
     _check(p)
     W, (U, U1, U2), x, t, dt, a = marching.setup(p, q_space)
     F = residual(U, U1, U2, ufl.TestFunction(W), p, dt, a, t, x)
-    exact = _exact_components(p, x, t)
-    bcs, update = _boundary_conditions(p, W, exact, W.mesh)
+    exact = {"Q": _exact_components(p, x, t)}
+    components = marching.component_spaces(W, [("Q", 3)])
+    bcs, update = marching.exact_dirichlet(p, components, exact, {"Q": AXIS_ZERO})
     newton = compat.newton_solver(MPI.COMM_WORLD, F, U, bcs)
     steps, iterations = marching.march_with_clock(
-        p, U, U1, U2, t, lambda V: _fill(V, W, exact), update, newton, "nematic"
+        p, U, U1, U2, t, lambda V: marching.fill_exact(V, components, exact), update, newton, "nematic"
     )
     return marching.result(p, W, _errors(U, p, x, t), steps, iterations, start)
