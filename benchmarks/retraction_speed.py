@@ -137,13 +137,13 @@ def measure(geometry: str, overrides=None, options=None, level: int = 0, profile
 
 def ladder_rows(run) -> list[dict]:
     """The ladder table of a run (one row per rung, then the extrapolation), or its one rung."""
-    from lcverify.scenes.retraction import FIT_WINDOW, fit_decay_time
+    from lcverify import scenes
 
     if "ladder" in run.tables:
         table = run.tables["ladder"]
         return [{k: _plain(row.get(k)) for k in COLUMNS} for row in table.to_dict("records")]
     obs, tau = run.observables, run.parameters["tau_theory"]
-    fitted = fit_decay_time(obs.t, obs.D, FIT_WINDOW[0] * tau, FIT_WINDOW[1] * tau)
+    fitted = scenes.get(run.scene).fitted_decay_time(obs, tau)
     return [
         {
             "case": f"cahn {run.parameters['cahn_used']:g}",

@@ -69,6 +69,37 @@ def retraction_time_planar(viscosity_ratio: float, mode: int = 2) -> float:
     return 2.0 * (1.0 + lam) / n
 
 
+def _geometry(value) -> str:
+    if value not in GEOMETRIES:
+        raise ValueError(f"geometry = {value!r} is not allowed: must be one of {GEOMETRIES}")
+    return value
+
+
+def shape_amplitude(D, geometry: str):
+    """The amplitude delta of the linear mode (n = 2, l = 2) behind a deformation D = (b - a)/(b + a).
+
+    Planar, r = R (1 + delta cos 2 theta): b = R (1 + delta), a = R (1 - delta), so delta = D.
+    Axisymmetric, r = R (1 + delta P_2(cos theta)): b = R (1 + delta), a = R (1 - delta / 2), so
+
+        D = 3 delta / (4 + delta),     delta = 4 D / (3 - D)
+
+    (docs/retraction_theory.md, "Deformation measure"). Linear theory makes delta decay as
+    exp(-t / tau); D then decays at that rate only as delta -> 0: d ln D/dt = (4/(4 + delta))
+    d ln delta/dt, so a fit of ln D over a finite deformation overestimates tau by about
+    delta/4 (0.6 % over the fit window from D0 = 0.05). ``D`` a number or an array.
+    """
+    if _geometry(geometry) == "planar":
+        return D
+    return 4.0 * D / (3.0 - D)
+
+
+def deformation_of_amplitude(delta, geometry: str):
+    """Inverse of :func:`shape_amplitude`: D = delta (planar), 3 delta / (4 + delta) (axisymmetric)."""
+    if _geometry(geometry) == "planar":
+        return delta
+    return 3.0 * delta / (4.0 + delta)
+
+
 def laplace_pressure_jump(sigma: float, R: float, geometry: str) -> float:
     """Static pressure jump p_in - p_out = sigma * kappa across a circle or a sphere of radius R.
 
@@ -77,8 +108,4 @@ def laplace_pressure_jump(sigma: float, R: float, geometry: str) -> float:
     """
     s = _positive_finite("sigma", sigma)
     radius = _positive_finite("R", R)
-    if geometry == "planar":
-        return s / radius
-    if geometry == "axisymmetric":
-        return 2.0 * s / radius
-    raise ValueError(f"geometry = {geometry!r} is not allowed: must be one of {GEOMETRIES}")
+    return (1.0 if _geometry(geometry) == "planar" else 2.0) * s / radius

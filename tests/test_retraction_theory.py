@@ -10,7 +10,14 @@ import math
 import numpy as np
 import pytest
 
-from lcverify.theory import laplace_pressure_jump, retraction_time_axisymmetric, retraction_time_planar
+from lcverify.scenes.retraction import fit_decay_time
+from lcverify.theory import (
+    deformation_of_amplitude,
+    laplace_pressure_jump,
+    retraction_time_axisymmetric,
+    retraction_time_planar,
+    shape_amplitude,
+)
 
 # --- planar mode-n problem, rebuilt numerically -----------------------------------------------
 # psi = r^k sin(n theta), u_r = (1/r) d_theta psi, u_theta = -d_r psi. For each monomial, at r:
@@ -116,3 +123,38 @@ def test_laplace_pressure_jump():
 def test_laplace_pressure_jump_validation(args, name):
     with pytest.raises(ValueError, match=rf"^{name} = "):
         laplace_pressure_jump(*args)
+
+
+@pytest.mark.parametrize("delta", [-0.2, -0.01, 0.003, 0.05, 0.3])
+def test_shape_amplitude_inverts_the_mode_shapes(delta):
+    """D of r = R(1 + delta cos 2theta) and of r = R(1 + delta P_2(cos theta)), from their
+    semi-axes on the symmetry axes, maps back to delta."""
+    R = 1.3
+    p2 = lambda mu: 0.5 * (3 * mu * mu - 1)  # noqa: E731
+    shapes = {
+        "planar": (R * (1 + delta * math.cos(0.0)), R * (1 + delta * math.cos(math.pi))),
+        "axisymmetric": (R * (1 + delta * p2(1.0)), R * (1 + delta * p2(0.0))),
+    }
+    for geometry, (b, a) in shapes.items():
+        D = (b - a) / (b + a)
+        assert shape_amplitude(D, geometry) == pytest.approx(delta, rel=1e-13)
+        assert deformation_of_amplitude(shape_amplitude(D, geometry), geometry) == pytest.approx(D, rel=1e-13)
+
+
+def test_fit_of_the_amplitude_is_exact_where_the_fit_of_D_is_biased():
+    """delta = delta0 exp(-t/tau): ln delta(D) gives tau, ln D overestimates it by about delta/4."""
+    tau = retraction_time_axisymmetric(1.0)
+    t = np.linspace(0.0, 2.2 * tau, 200)
+    D = deformation_of_amplitude(shape_amplitude(0.05, "axisymmetric") * np.exp(-t / tau), "axisymmetric")
+    lo, hi = 0.25 * tau, 2.0 * tau
+    assert fit_decay_time(t, shape_amplitude(D, "axisymmetric"), lo, hi) == pytest.approx(tau, rel=1e-12)
+    bias = fit_decay_time(t, D, lo, hi) / tau - 1.0
+    assert 0.004 < bias < 0.008
+    assert fit_decay_time(t, D, lo, hi) == pytest.approx(
+        fit_decay_time(t, shape_amplitude(D, "planar"), lo, hi), rel=1e-14
+    )
+
+
+def test_shape_amplitude_names_the_geometry():
+    with pytest.raises(ValueError, match="^geometry = "):
+        shape_amplitude(0.1, "spherical")

@@ -43,6 +43,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from lcverify import theory
 from lcverify.energy_budget import ENERGY_CHECKS, budget_verdicts
 from lcverify.protocol import RetractionProblem, load
 from lcverify.runs import Cost, Run, Timer
@@ -161,9 +162,14 @@ class Retraction(Scene):
         ),
     }
 
-    def theory_time(self, ratio):
-        from lcverify import theory
+    def fitted_decay_time(self, obs, tau) -> float:
+        """The decay time of the mode amplitude delta(D) (:func:`lcverify.theory.shape_amplitude`),
+        fitted over FIT_WINDOW (in units of the theory's ``tau``): linear theory's delta decays as
+        exp(-t/tau) exactly, D = 3 delta/(4 + delta) (axisymmetric) only as delta -> 0."""
+        delta = theory.shape_amplitude(np.asarray(obs["D"], dtype=float), self.geometry)
+        return fit_decay_time(obs["t"], delta, FIT_WINDOW[0] * tau, FIT_WINDOW[1] * tau)
 
+    def theory_time(self, ratio):
         fn = (
             theory.retraction_time_axisymmetric
             if self.geometry == "axisymmetric"
@@ -201,7 +207,7 @@ class Retraction(Scene):
                 cost.steps += c["steps"]
                 cost.newton_iterations += c["newton_iterations"]
                 cost.linear_solver = c.get("linear_solver", "")
-                fitted = fit_decay_time(table.t, table.D, FIT_WINDOW[0] * tau, FIT_WINDOW[1] * tau)
+                fitted = self.fitted_decay_time(table, tau)
                 rows.append(
                     {
                         "case": f"cahn {cahn:g}",
@@ -220,7 +226,8 @@ class Retraction(Scene):
                 )
         # a resumed run keeps the wall seconds spent before the checkpoint
         cost.wall_seconds = max(cost.wall_seconds, sum(r["wall_seconds"] for r in rows))
-        table["D_theory"] = settings["D0"] * np.exp(-table["t"] / tau)
+        delta0 = theory.shape_amplitude(settings["D0"], self.geometry)
+        table["D_theory"] = theory.deformation_of_amplitude(delta0 * np.exp(-table["t"] / tau), self.geometry)
         last = rows[-1]
         tables = {}
         if len(rows) > 1:
@@ -300,7 +307,7 @@ class Retraction(Scene):
                 *budget_verdicts(self, obs, FIT_WINDOW[0] * tau, LAW),
             ]
         lo, hi = FIT_WINDOW
-        measured = fit_decay_time(obs.t, obs.D, lo * tau, hi * tau)
+        measured = self.fitted_decay_time(obs, tau)
         loss = abs(obs.volume.iloc[-1] / obs.volume.iloc[0] - 1.0)
         out = [
             self.within(
@@ -308,7 +315,7 @@ class Retraction(Scene):
                 measured,
                 tau,
                 RATE_TOL,
-                f"cahn {run.parameters.get('cahn_used', math.nan):g}: fit of ln D on t in "
+                f"cahn {run.parameters.get('cahn_used', math.nan):g}: fit of ln delta(D) on t in "
                 f"[{lo:g}, {hi:g}] tau; relative error {abs(measured / tau - 1):.3%}",
             ),
             self.verdict(
