@@ -5,11 +5,14 @@ mpirun -n 1 and -n 2.
     .venv/bin/python benchmarks/backends.py saturn [a/ell_c] [cells per ell_c]
     .venv/bin/python benchmarks/backends.py chns [cells per side ...]
     .venv/bin/python benchmarks/backends.py q [cells per side ...]
+    .venv/bin/python benchmarks/backends.py retraction-axi|retraction-planar [cahn ...]
 
 ``saturn``: the Saturn ring (default a/ell_c 10, 2 cells per ell_c). ``chns``: one BDF1 step of
 the all-terms Cahn-Hilliard-Navier-Stokes MMS problem of mms-chns-axi (default 16 32 64 cells
 per side), with its v L2 error; ``q``: the same for mms-q-axi (Q alone, phi and v prescribed),
-with its Q L2 error; and the seconds per Newton iteration (scikit-fem keeps its
+with its Q L2 error; ``retraction-axi``, ``retraction-planar``: the whole scene at its default
+settings and the given cahn (default 0.04), with the error of tau it leaves, i.e. the time
+to reach the scene's accuracy; and the seconds per Newton iteration (scikit-fem keeps its
 factorised Jacobian across iterations, dolfinx refactorises at each).
 
 Needs .venv (scikit-fem with PARDISO) and .venv-dolfinx (`make dolfinx`). Each case runs in
@@ -39,7 +42,7 @@ SCRIPTS = {
     "saturn": HEADER
     + """
 from lcverify.protocol import SaturnProblem
-from reference_solver.{backend}.saturn import solve
+from reference_solver.{solver} import solve
 a, cpc = float(sys.argv[1]), float(sys.argv[2])
 r = solve(SaturnProblem(a, cells_per_coherence=cpc, theta_cells_per_coherence=cpc / 2))
 if rank == 0:
@@ -56,10 +59,29 @@ if rank == 0:
     print(f"RESULT {field}_L2={{r.errors[('{field}', 'L2')]:.6e}} dofs={{r.dofs}}"
           f" newton={{r.newton_iterations}} solve_s={{r.wall_seconds:.2f}}")
 """
+#: the whole scene at one cahn: the time to reach its accuracy, with the error it leaves
+RETRACTION = """
+from lcverify import scenes
+s = scenes.get("newtonian-retraction-{geometry}")
+solver = "reference_solver.{solver}"
+run = s.run(0, s.resolve({{"cahn": sys.argv[1], "solver": solver}}))
+tau = run.parameters["tau_theory"]
+if rank == 0:
+    print(f"RESULT tau_error={{s.fitted_decay_time(run.observables, tau) / tau - 1:.5f}} dofs={{run.cost.dofs}}"
+          f" steps={{run.cost.steps}} newton={{run.cost.newton_iterations}} solve_s={{run.cost.wall_seconds:.2f}}")
+"""
+SCRIPTS["retraction-axi"] = HEADER + RETRACTION.replace("{geometry}", "axi")
+SCRIPTS["retraction-planar"] = HEADER + RETRACTION.replace("{geometry}", "planar")
 SCRIPTS["chns"] = HEADER + MMS.replace("{scene}", "mms-chns-axi").replace("{field}", "v")
 SCRIPTS["q"] = HEADER + MMS.replace("{scene}", "mms-q-axi").replace("{field}", "Q")
-#: the dolfinx module of each case (scikit-fem's is mms_full for both MMS cases)
-SOLVERS = {"saturn": "dolfinx.saturn", "chns": "dolfinx.chns", "q": "dolfinx.nematic"}
+#: the scikit-fem and the dolfinx module of each case
+SOLVERS = {
+    "saturn": ("skfem.saturn", "dolfinx.saturn"),
+    "chns": ("skfem.mms_full", "dolfinx.chns"),
+    "q": ("skfem.mms_full", "dolfinx.nematic"),
+    "retraction-axi": ("skfem.drop:solve_retraction", "dolfinx.retraction:solve_retraction"),
+    "retraction-planar": ("skfem.drop:solve_retraction", "dolfinx.retraction:solve_retraction"),
+}
 
 
 def run(case, backend, args, mpi=0, cache=None) -> dict:
@@ -70,7 +92,7 @@ def run(case, backend, args, mpi=0, cache=None) -> dict:
     if mpi:
         env["OMP_NUM_THREADS"] = "1"
     with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as f:
-        solver = "skfem.mms_full" if backend == "skfem" else SOLVERS[case]
+        solver = SOLVERS[case][0 if backend == "skfem" else 1]
         f.write(SCRIPTS[case].format(backend=backend, solver=solver))
     cmd = [python, f.name, *args]
     if mpi:
@@ -111,6 +133,10 @@ def main(argv) -> None:
     if case == "saturn":
         args = rest[:2] if len(rest) >= 2 else ["10", "2"]
         table(f"Saturn ring a/ell_c = {args[0]}, {args[1]} cells per ell_c", compare(case, args))
+        return
+    if case.startswith("retraction"):
+        for cahn in rest or ["0.04"]:
+            table(f"{case}, the scene at cahn {cahn} (default settings)", compare(case, [cahn]))
         return
     what = {"chns": "CHNS MMS (mms-chns-axi", "q": "Q MMS (mms-q-axi"}[case]
     for n in rest or ["16", "32", "64"]:

@@ -9,31 +9,30 @@ eta_host R / sigma.
 
 Measured: a and b from the phi = 0 crossings on the symmetry axes, D(t), the drop volume (for
 the spontaneous shrinkage of Cahn-Hilliard drops). Checks: the decay time from a least-squares
-fit of ln D over t in [0.25 tau, 2 tau] against theory within 3 %, volume loss below 1 %, and
-the energy law (:mod:`lcverify.energy_budget`): E = F_m + F_kin never rises, and
-dE/dt + gamma int|grad mu|^2 + int 2 eta D:D closes within 2 % of the dissipation over the fit
-window (needs the columns E and D; the reference solver writes every energy and rate).
-With ``rungs`` = n the scene runs cahn 2^(n-1) c, ..., c and judges the finest; with three
-rungs it also extrapolates the rate 1/tau to cahn -> 0 (:func:`extrapolate_decay_time`,
-k(eps) = k_0 + c_1 eps + c_2 eps^2) and judges tau_0 = 1/k_0 within 1 %.
+fit of ln delta over t in [0.25 tau, 2 tau] against theory within 3 %, where delta(D) is the
+amplitude of the linear mode (:func:`lcverify.theory.shape_amplitude`: delta = D planar,
+4D/(3 - D) axisymmetric; a fit of ln D itself would add +0.6 % at D0 = 0.05 in the axisymmetric
+case); volume loss below 1 %; and the energy law (:mod:`lcverify.energy_budget`): E = F_m + F_kin
+never rises, and dE/dt + gamma int|grad mu|^2 + int 2 eta D:D closes within 2 % of the
+dissipation over the fit window (needs the columns E and D; the reference solver writes every
+energy and rate). With ``rungs`` = n the scene runs cahn 2^(n-1) c, ..., c and judges the
+finest; with three rungs it also extrapolates the rate 1/tau to cahn -> 0
+(:func:`extrapolate_decay_time`, k(eps) = k_0 + c_1 eps + c_2 eps^2) and judges tau_0 = 1/k_0
+within 1 %.
 
-What separates the computed rate from theory (axisymmetric, lambda = 1, D0 = 0.05, L = 8,
-cahn 0.04, relative error of tau; docs/retraction_theory.md, "Cost and accuracy"): the
-interface width, about +4.5 % (the error with the mobility divided by 10 is +4.3 %), the
-Cahn-Hilliard diffusion, about -4.0 % (both vanish as cahn -> 0 with gamma ~ eps^2), the time
-step (dt <= 0.25: -0.6 %), the walls (+0.3 %) and the finite D0 (+0.8 %, O(D0) in this
-geometry). The total, +0.68 %, is therefore a partial cancellation of the width and diffusion
-terms, not a small error of each; over the ladder it is -5.2 % (cahn 0.08), +0.68 % (0.04),
-+1.8 % (0.02), not monotone, and the extrapolation of the three is +1.5 % at D0 = 0.05 and
--0.9 % at D0 = 0.025 (the report's settings). Planar, L = 10: -2.0 %, +0.64 %, +1.0 %,
-extrapolated +0.78 %.
-Cost at the default level on this 2-core machine (band mesh, Jacobian reuse): about 50 s wall
-(axisymmetric, 44 k DOFs), 40 s (planar); the three-rung ladders about 3.5 (axisymmetric) and
-5 minutes (planar).
-Mobility: gamma = gamma_0 (eps/eps_0)^2 with the paper's base point eps_0 = 0.02 R and the
-planar appendix mobility 4e-14 m^2/(Pa s), which is gamma_0 = gamma eta_host / R^2 = 4e-4 in
-these units (stress sigma/R), after Magaletti et al. (2013), in both geometries (the
-axisymmetric preset's gamma_0 is ten times smaller); docs/retraction_theory.md.
+Mobility: gamma = gamma_0 (eps/eps_0)^2 (Magaletti et al. 2013) with eps_0 = 0.02 R and
+gamma_0 = 4e-5 in these units (stress sigma/R), the paper's axisymmetric appendix mobility
+4e-15 m^2/(Pa s), in both geometries (``mobility_factor`` = 0.1 times the planar preset's
+4e-4). The error is then the interface width's, first order in eps: lambda = 1, D0 = 0.05,
+cahn 0.08, 0.04, 0.02, axisymmetric (L = 8) +6.8 %, +3.6 %, +2.0 %, extrapolated +0.34 %;
+planar (L = 10) +1.7 %, +1.5 %, +1.0 %, extrapolated +0.28 %. Hence level 0 is cahn 0.02
+axisymmetric and 0.04 planar. With the planar preset's gamma_0 (``mobility_factor`` = 1) the
+Cahn-Hilliard diffusion, about -4 % at cahn 0.04 and O(eps^2), cancels most of the width term
+there (+0.1 %, in 47 s), but the error then rises again over the ladder
+(docs/retraction_theory.md, "Cost and accuracy").
+Cost at the default level on this 2-core machine (band mesh, Jacobian reuse): about 200 s wall
+(axisymmetric, 111 k DOFs), 45 s (planar, 45 k DOFs); the three-rung ladders about 5 and 4
+minutes.
 """
 
 from __future__ import annotations
@@ -55,6 +54,10 @@ FIT_WINDOW = (0.25, 2.0)
 VOLUME_TOL = 0.01
 EXTRAPOLATED_TOL = 0.01
 EPS0, GAMMA0 = 0.02, 4e-4
+#: the scenes' gamma_0 is MOBILITY_FACTOR * GAMMA0 = 4e-5, the axisymmetric appendix mobility: there
+#: the Cahn-Hilliard diffusion (no counterpart in Stokes theory) is a tenth of the width error, which
+#: leaves an error first order in eps that shrinks over the ladder (docs/retraction_theory.md)
+MOBILITY_FACTOR = 0.1
 #: the powers of eps in the decay rate's error, leading first (see extrapolate_decay_time)
 RATE_ERROR_ORDERS = (1.0, 2.0)
 
@@ -139,8 +142,9 @@ class Retraction(Scene):
         "viscosity_ratio": Setting(1.0, "eta_drop / eta_host", low=0.01, high=100.0),
         "cahn": Setting(0.04, "eps / R at level 0 (halved per level)", low=0.005, high=0.2),
         "mobility_factor": Setting(
-            1.0,
-            "gamma = mobility_factor * gamma_0 (eps/eps_0)^2 (0.1: the axisymmetric preset's gamma_0)",
+            MOBILITY_FACTOR,
+            "gamma = mobility_factor * gamma_0 (eps/eps_0)^2 (0.1: the axisymmetric preset's gamma_0; "
+            "1: the planar preset's)",
             low=0.01,
             high=100.0,
         ),
@@ -402,8 +406,8 @@ class RetractionPlanar(Retraction):
         **Retraction.settings,
         "domain_half": Setting(10.0, "half edge of the box, in R", low=2.0, high=20.0),
     }
-    #: the quick suite runs the ladder cahn 0.08, 0.04 (judged: 0.04; 104 s): the third rung, 0.02,
-    #: and the extrapolation (+0.78 %, `--set rungs=3 --set cahn=0.02`, docs/retraction_theory.md)
+    #: the quick suite runs the ladder cahn 0.08, 0.04 (judged: 0.04; 68 s): the third rung, 0.02,
+    #: and the extrapolation (+0.28 %, `--set rungs=3 --set cahn=0.02`, docs/retraction_theory.md)
     #: cost 170 s more; the axisymmetric scene keeps its three-rung ladder in the report
     report_settings = {"cahn": 0.04, "rungs": 2}
 
@@ -414,13 +418,14 @@ class RetractionAxi(Retraction):
     geometry = "axisymmetric"
     # Walls at L slow the decay: at cahn 0.04 the error was +3.3 % with L = 4 and +1.0 % with L = 8
     # (uniform fine square); with the band mesh +0.68 % (L = 8) and +0.44 % (L = 12).
+    # The width error is +3.6 % at cahn 0.04 (mobility_factor 0.1), +2.0 % at 0.02: level 0 is 0.02.
     settings = {
         **Retraction.settings,
         "domain_half": Setting(8.0, "half edge of the box, in R", low=2.0, high=20.0),
+        "cahn": Setting(0.02, "eps / R at level 0 (halved per level)", low=0.005, high=0.2),
     }
-    #: the report runs the ladder cahn 0.08, 0.04, 0.02 and its extrapolation, at D0 = 0.025: the
-    #: O(D0) nonlinear term (+0.8 % at D0 = 0.05) does not extrapolate away with cahn
-    report_settings = {"cahn": 0.02, "rungs": 3, "D0": 0.025}
+    #: the report runs the ladder cahn 0.08, 0.04, 0.02 and its extrapolation
+    report_settings = {"cahn": 0.02, "rungs": 3}
 
 
 SCENES = [RetractionPlanar(), RetractionAxi()]
@@ -428,7 +433,7 @@ SCENES = [RetractionPlanar(), RetractionAxi()]
 
 class _Baseline:
     """The paper's N/N baseline (Fig. 9): appendix a0, b0 and Re; coarser eps than the paper's 0.02 R
-    (0.08 R, mobility scaled as eps^2), so that it runs in about 40 s here."""
+    (0.08 R; the planar preset's mobility scaled as eps^2), so that it runs in about 40 s here."""
 
     report_settings = {}
 
@@ -442,6 +447,10 @@ class _Baseline:
                 choices=("small", "paper"),
             ),
             "cahn": Setting(0.08, "eps / R at level 0 (halved per level)", low=0.005, high=0.2),
+            "mobility_factor": Setting(
+                1.0, "gamma = mobility_factor * gamma_0 (eps/eps_0)^2 (1: the planar preset's gamma_0)",
+                low=0.01, high=100.0,
+            ),
         }
 
 
