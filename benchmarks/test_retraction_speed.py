@@ -2,13 +2,15 @@
 
 Targets (reported in ``extra_info``, timings never asserted):
 
-* one run at the scene's defaults (cahn 0.04, L = 8): tau within 3 % of Rallison's in at most
-  60 s wall;
-* the three-rung ladder cahn 0.08, 0.04, 0.02 with D0 = 0.025 (the report's settings): the
-  Richardson extrapolation of the rate within 1 % in at most 10 minutes.
+* tau within 3 % of Rallison's in at most 60 s wall: one run at the scene's defaults (cahn 0.02,
+  gamma_0 = 4e-5, L = 8), and one at cahn 0.04 with the planar preset's gamma_0
+  (``mobility_factor`` 1), where the Cahn-Hilliard diffusion cancels most of the width error
+  (docs/retraction_theory.md);
+* the three-rung ladder cahn 0.08, 0.04, 0.02 (the report's settings): the Richardson
+  extrapolation of the rate within 1 % in at most 10 minutes.
 
 The accuracy is asserted through the scene's own checks (the tolerances the scene judges with).
-Run: ``pytest benchmarks/test_retraction_speed.py --benchmark-only -o addopts=""`` (about 6
+Run: ``pytest benchmarks/test_retraction_speed.py --benchmark-only -o addopts=""`` (about 9
 minutes); ``python benchmarks/retraction_speed.py`` prints the same rows with the wall-time
 breakdown.
 """
@@ -18,8 +20,13 @@ from retraction_speed import measure  # benchmarks/ is on sys.path (pytest prepe
 
 CASES = {
     "single-rung": ({}, 60.0, "decay time of D against small-deformation theory"),
+    "single-rung-cahn0.04-planar-mobility": (
+        {"cahn": "0.04", "mobility_factor": "1"},
+        60.0,
+        "decay time of D against small-deformation theory",
+    ),
     "richardson-3-rungs": (
-        {"cahn": "0.02", "rungs": "3", "D0": "0.025"},
+        {"rungs": "3"},
         600.0,
         "decay time extrapolated to cahn -> 0 against theory",
     ),

@@ -417,7 +417,8 @@ class RetractionAxi(Retraction):
     summary = "deformed Newtonian drop, axisymmetric: decay of D against Rallison's tau"
     geometry = "axisymmetric"
     # Walls at L slow the decay: at cahn 0.04 the error was +3.3 % with L = 4 and +1.0 % with L = 8
-    # (uniform fine square); with the band mesh +0.68 % (L = 8) and +0.44 % (L = 12).
+    # (uniform fine square); with the band mesh +0.68 % (L = 8) and +0.44 % (L = 12) (the planar
+    # preset's gamma_0, fit of ln D).
     # The width error is +3.6 % at cahn 0.04 (mobility_factor 0.1), +2.0 % at 0.02: level 0 is 0.02.
     settings = {
         **Retraction.settings,
