@@ -58,8 +58,11 @@ def test_core_finder_sees_both_cores_of_the_initial_field():
     x = S.join({"q0": q[0], "q1": q[1], "q2": q[2]})
     cores = defects.core_finder(S, p)(x)
     assert len(cores) == 2
-    assert cores[0] == pytest.approx(-4.0, abs=1.0 / p.cells_per_coherence)
-    assert cores[1] == pytest.approx(4.0, abs=1.0 / p.cells_per_coherence)
+    # the cores lie on nodes: Q_xx - Q_yy vanishes there (the director's limit from y > 0), so
+    # the pair starts where it was put, symmetric (atan2(0, 0) = 0 had shifted both by -0.2 ell_c)
+    # (to the linear interpolation between the 2000 samples, 2e-6 here)
+    assert cores[0] == pytest.approx(-4.0, abs=1e-5)
+    assert cores[1] == pytest.approx(-cores[0], abs=1e-12)
 
 
 def test_one_constant_rate():

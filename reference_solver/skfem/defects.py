@@ -96,14 +96,29 @@ def mesh_for(p: DefectProblem) -> skfem.MeshTri:
     return skfem.MeshTri.init_tensor(x, y)
 
 
+ON_LINE = 1e-12  # |y| below this is the mirror line (a mesh's round-off included)
+
+
+def _angle_from_above(y, dx):
+    """atan2(y, dx), with pi/2 at the core itself (|y|, |dx| < ON_LINE), where atan2 gives 0 or
+    pi by the sign of round-off: the value there would break the pair's mirror symmetry in x (a
+    node on a core would carry the director of one side)."""
+    at_core = (np.abs(y) < ON_LINE) & (np.abs(dx) < ON_LINE)
+    return np.where(at_core, 0.5 * np.pi, np.arctan2(np.where(at_core, 1.0, y), dx))
+
+
 def director_angle(x, y, d0):
-    return 0.5 * np.arctan2(y, x - d0 / 2) - 0.5 * np.arctan2(y, x + d0 / 2)
+    return 0.5 * _angle_from_above(y, x - d0 / 2) - 0.5 * _angle_from_above(y, x + d0 / 2)
 
 
 def initial_q(x, y, d0, q_e):
+    """(Q_xx, Q_xy, Q_yy) of q_e (n n - I/3) with n at :func:`director_angle`; on the mirror line
+    Q_xy = 0, its symmetry condition. Off the cores n is along x or y there, so this changes only
+    the core nodes, which get the mean of the two sides' Q (Q_xx = Q_yy = q_e/6)."""
     th = director_angle(x, y, d0)
     nx, ny = np.cos(th), np.sin(th)
-    return (q_e * (nx * nx - 1 / 3), q_e * nx * ny, q_e * (ny * ny - 1 / 3))
+    q_xy = np.where(np.abs(y) < ON_LINE, 0.0, q_e * nx * ny)
+    return (q_e * (nx * nx - 1 / 3), q_xy, q_e * (ny * ny - 1 / 3))
 
 
 def core_finder(S, p: DefectProblem, samples: int = 2000):
@@ -145,34 +160,21 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
         progress(f"defect pair d0 = {p.d0:g} ell_c, backflow {p.backflow}: {S.N} DOFs")
 
     find_cores = core_finder(S, p)
-    rows = []
-    track = {"prev": (-p.d0 / 2, p.d0 / 2), "end": None}
-
-    bounds = {"eig_min": np.inf, "eig_max": -np.inf, "finite": True}
+    pair = PairTracker(p.d0)
+    bounds = EigenBounds()
 
     def on_output(t, x):
-        _track_bounds(S, x, bounds)
-        cores = find_cores(x)
-        if len(cores) < 2:
-            if t > 0:
-                track["end"] = t
-                raise _Annihilated
-            return
-        # the pair nearest to the previous positions (a spurious extra zero would be far away)
-        minus = min(cores, key=lambda v: abs(v - track["prev"][0]))
-        plus = min(cores, key=lambda v: abs(v - track["prev"][1]))
-        track["prev"] = (minus, plus)
-        rows.append(
-            {"t": t, "x_minus": minus, "y_minus": 0.0, "x_plus": plus, "y_plus": 0.0, "d": plus - minus}
-            | energy.budget(system, x, 2.0)  # the upper half: 2 copies
-        )
+        parts = S.split(x)
+        bounds.add(parts["q0"], parts["q1"], parts["q2"], bool(np.all(np.isfinite(x))))
+        if not pair.record(t, find_cores(x), lambda: energy.budget(system, x, 2.0)):  # 2 copies
+            raise _Annihilated
 
     def payload(saved=None):
         """Checkpoint payload: the rows so far and the last core positions (restored on resume)."""
         if saved is not None:
-            rows[:] = saved["rows"]
-            track["prev"] = tuple(saved["prev"])
-        return {"rows": rows, "prev": list(track["prev"])}
+            pair.rows[:] = saved["rows"]
+            pair.prev = tuple(saved["prev"])
+        return {"rows": pair.rows, "prev": list(pair.prev)}
 
     checkpoint = fingerprinted(checkpoint, repr(p))
     error = np.concatenate([np.arange(*S.offsets[f"q{k}"]) for k in range(3)])
@@ -199,41 +201,76 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
         )
     except _Annihilated:
         pass
-    table = pd.DataFrame(rows)
-    t_end = track["end"]
-    place = float("nan")
-    if t_end is not None and len(table):
-        last = table.iloc[-1]
-        # the last interval: d falls to zero, extrapolated along the final d^2(t) slope
-        if len(table) >= 3:
-            t2, d2 = table.t.values[-3:], table.d.values[-3:] ** 2
-            slope = np.polyfit(t2, d2, 1)[0]
-            t_end = float(last.t - last.d**2 / slope) if slope < 0 else t_end
-        place = float((last.x_minus + last.x_plus) / 2)
+    table = pd.DataFrame(pair.rows)
+    t_ann, place = pair.annihilation(table)
     cost = {
         "dofs": S.N,
         "steps": stats.accepted,
         "rejected_steps": stats.rejected,
         "newton_iterations": stats.newton_iterations,
         "wall_seconds": time.perf_counter() - start,
-        "annihilation_time": float("nan") if t_end is None else float(t_end),
+        "annihilation_time": t_ann,
         "annihilation_place": place,
         "q_e": c.q_e,
-        **bounds,
+        **bounds.as_dict(),
     }
     return table, cost
 
 
-def _track_bounds(S, x, bounds) -> None:
-    """Extreme eigenvalues of Q over the nodes (planar: the in-plane 2x2 block and Q_zz; Q is
-    symmetric and traceless by construction) and whether every value is finite."""
-    parts = S.split(x)
-    qxx, qxy, qyy = parts["q0"], parts["q1"], parts["q2"]
-    mean, half = 0.5 * (qxx + qyy), np.sqrt((0.5 * (qxx - qyy)) ** 2 + qxy**2)
-    eig = np.concatenate([mean - half, mean + half, -(qxx + qyy)])
-    bounds["finite"] = bounds["finite"] and bool(np.all(np.isfinite(x)))
-    bounds["eig_min"] = min(bounds["eig_min"], float(np.nanmin(eig)))
-    bounds["eig_max"] = max(bounds["eig_max"], float(np.nanmax(eig)))
+class PairTracker:
+    """The two cores from step to step: one row per output while two sign changes are left
+    (the pair nearest to the previous positions: a spurious extra zero would be far away),
+    and the annihilation time and place once they are gone."""
+
+    def __init__(self, d0: float):
+        self.prev, self.end, self.rows = (-d0 / 2, d0 / 2), None, []
+
+    def record(self, t: float, cores, extra) -> bool:
+        """Add the row at t (``extra()``: the energies of the state); False once annihilated."""
+        if len(cores) < 2:
+            if t > 0:
+                self.end = t
+                return False
+            return True
+        minus = min(cores, key=lambda v: abs(v - self.prev[0]))
+        plus = min(cores, key=lambda v: abs(v - self.prev[1]))
+        self.prev = (minus, plus)
+        self.rows.append(
+            {"t": t, "x_minus": minus, "y_minus": 0.0, "x_plus": plus, "y_plus": 0.0, "d": plus - minus}
+            | extra()
+        )
+        return True
+
+    def annihilation(self, table: pd.DataFrame) -> tuple[float, float]:
+        """(time, x) of the annihilation, nan if none: the last interval, where d falls to zero,
+        extrapolated along the final d^2(t) slope; the place is the last midpoint."""
+        if self.end is None or not len(table):
+            return math.nan, math.nan
+        last, t_end = table.iloc[-1], self.end
+        if len(table) >= 3:
+            t2, d2 = table.t.values[-3:], table.d.values[-3:] ** 2
+            slope = np.polyfit(t2, d2, 1)[0]
+            t_end = float(last.t - last.d**2 / slope) if slope < 0 else t_end
+        return float(t_end), float((last.x_minus + last.x_plus) / 2)
+
+
+class EigenBounds:
+    """Extreme eigenvalues of Q over the nodes seen so far (planar: the in-plane 2x2 block and
+    Q_zz; Q is symmetric and traceless by construction) and whether every value was finite."""
+
+    def __init__(self):
+        self.eig_min, self.eig_max, self.finite = np.inf, -np.inf, True
+
+    def add(self, qxx, qxy, qyy, finite: bool) -> None:
+        mean, half = 0.5 * (qxx + qyy), np.sqrt((0.5 * (qxx - qyy)) ** 2 + qxy**2)
+        eig = np.concatenate([mean - half, mean + half, -(qxx + qyy)])
+        self.finite = self.finite and finite
+        if eig.size:
+            self.eig_min = min(self.eig_min, float(np.nanmin(eig)))
+            self.eig_max = max(self.eig_max, float(np.nanmax(eig)))
+
+    def as_dict(self) -> dict:
+        return {"eig_min": self.eig_min, "eig_max": self.eig_max, "finite": self.finite}
 
 
 def _fixed_dofs(S, p: DefectProblem) -> np.ndarray:
