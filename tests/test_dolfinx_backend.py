@@ -347,3 +347,64 @@ def test_coupled_mms_under_mpi_matches_serial(tmp_path, module, scene, scheme, d
     assert out[1]["dofs"] == out[2]["dofs"]
     for key, serial in out[1].items():
         assert float(out[2][key]) == pytest.approx(float(serial), rel=1e-9), key
+
+
+SHORT_PAIR = {"d0": 6.0, "domain_half": 12.0, "cells_per_coherence": 1.0, "dt_max": 0.2, "t_end": 3.0}
+
+
+def test_p2_trace_is_exact_for_piecewise_quadratics():
+    from reference_solver.dolfinx.defects import p2_trace
+
+    s = np.array([-2.0, -1.5, -1.0, 0.0, 1.0, 1.25, 1.5])  # three edges, uneven
+    f = s**2 - 0.3 * s
+    xs = np.linspace(-2.0, 1.5, 101)
+    np.testing.assert_allclose(p2_trace(s, f, xs), xs**2 - 0.3 * xs, atol=1e-13)
+    with pytest.raises(ValueError, match="odd"):
+        p2_trace(s[:-1], f[:-1], xs)
+
+
+def test_defect_pair_agrees_with_skfem():
+    """The same pair, mesh and error control: the same accepted steps, and cores and energies
+    that agree to round-off (1e-13 measured) at every step."""
+    from lcverify.protocol import DefectProblem
+    from reference_solver.dolfinx.defects import solve as on_dolfinx
+    from reference_solver.skfem.defects import solve as on_skfem
+
+    p = DefectProblem(**SHORT_PAIR)
+    d, cd = on_dolfinx(p)
+    s, cs = on_skfem(p)
+    assert (cd["dofs"], cd["steps"], cd["rejected_steps"]) == (cs["dofs"], cs["steps"], cs["rejected_steps"])
+    assert list(d.columns) == list(s.columns)
+    np.testing.assert_allclose(d.values, s.values, rtol=1e-9, atol=1e-9)
+    assert cd["eig_max"] == pytest.approx(cs["eig_max"], rel=1e-9)
+
+
+def test_defects_refuse_what_they_do_not_solve():
+    import dataclasses
+
+    from lcverify.protocol import DefectProblem
+    from reference_solver.dolfinx.defects import solve
+
+    p = DefectProblem(**SHORT_PAIR)
+    for change in ({"backflow": True}, {"boundary": "periodic"}):
+        with pytest.raises(ValueError, match="backflow = False and boundary = 'dirichlet'"):
+            solve(dataclasses.replace(p, **change))
+
+
+DEFECT_SCRIPT = f"""
+from mpi4py import MPI
+from lcverify.protocol import DefectProblem
+from reference_solver.dolfinx.defects import solve
+table, cost = solve(DefectProblem(**{SHORT_PAIR!r}))
+if MPI.COMM_WORLD.rank == 0:
+    last = table.iloc[-1]
+    print(f"RESULT {{last.x_minus!r}} {{last.x_plus!r}} {{last.E!r}} {{cost['eig_min']!r}} {{cost['steps']}} {{cost['dofs']}}")
+"""
+
+
+@pytest.mark.mpi
+def test_defect_pair_under_mpi_matches_serial(tmp_path):
+    out = {n: text.split() for n, text in _result_lines(tmp_path, "pair.py", DEFECT_SCRIPT).items()}
+    assert out[1][4:] == out[2][4:]  # steps and DOFs
+    for serial, parallel in zip(out[1][:4], out[2][:4]):
+        assert float(parallel) == pytest.approx(float(serial), rel=1e-9)
