@@ -379,16 +379,31 @@ def test_defect_pair_agrees_with_skfem():
     assert cd["eig_max"] == pytest.approx(cs["eig_max"], rel=1e-9)
 
 
-def test_defects_refuse_what_they_do_not_solve():
+def test_defect_pair_with_backflow_agrees_with_skfem():
+    """Backflow, through the full model's residual with phi = -1: the same steps, and the cores,
+    energies and dissipation agree to round-off (5e-13 measured at every step to t = 1)."""
+    import dataclasses
+
+    from lcverify.protocol import DefectProblem
+    from reference_solver.dolfinx.defects import solve as on_dolfinx
+    from reference_solver.skfem.defects import solve as on_skfem
+
+    p = dataclasses.replace(DefectProblem(**SHORT_PAIR), backflow=True, t_end=1.0)
+    d, cd = on_dolfinx(p)
+    s, cs = on_skfem(p)
+    assert (cd["steps"], cd["rejected_steps"]) == (cs["steps"], cs["rejected_steps"])
+    assert list(d.columns) == list(s.columns)
+    np.testing.assert_allclose(d.values, s.values, rtol=1e-9, atol=1e-9)
+
+
+def test_defects_refuse_the_periodic_box():
     import dataclasses
 
     from lcverify.protocol import DefectProblem
     from reference_solver.dolfinx.defects import solve
 
-    p = DefectProblem(**SHORT_PAIR)
-    for change in ({"backflow": True}, {"boundary": "periodic"}):
-        with pytest.raises(ValueError, match="backflow = False and boundary = 'dirichlet'"):
-            solve(dataclasses.replace(p, **change))
+    with pytest.raises(ValueError, match="boundary = 'dirichlet', got 'periodic'"):
+        solve(dataclasses.replace(DefectProblem(**SHORT_PAIR), boundary="periodic"))
 
 
 DEFECT_SCRIPT = f"""

@@ -103,14 +103,16 @@ def linear_problem(a, L, bcs):
     return LinearProblem(a, L, bcs=bcs, petsc_options=options)
 
 
-def newton_solver(comm, F, U, bcs, rtol=1e-10, atol=1e-12, max_it=25):
+def newton_solver(comm, F, U, bcs, rtol=1e-10, atol=1e-12, max_it=25, criterion="residual"):
     """PETSc-side Newton (dolfinx.nls.petsc since 0.5) with the UFL Jacobian and MUMPS at every
-    iteration."""
+    iteration. ``criterion``: "residual" (|F| against rtol |F_0| and atol) or "incremental" (the
+    Newton update against rtol |U| and atol, as the reference's Newton measures its steps)."""
     from dolfinx.fem.petsc import NonlinearProblem
     from dolfinx.nls.petsc import NewtonSolver
 
     newton = NewtonSolver(comm, NonlinearProblem(F, U, bcs=bcs, J=ufl.derivative(F, U)))
     newton.rtol, newton.atol, newton.max_it = rtol, atol, max_it
+    newton.convergence_criterion = criterion
     ksp = newton.krylov_solver
     ksp.setType("preonly")
     ksp.getPC().setType("lu")

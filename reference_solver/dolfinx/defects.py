@@ -19,12 +19,20 @@ the P2 trace along the line (the field's own quadratic on each edge) and interpo
 reference does; the pair, the annihilation time and place by the reference's
 :class:`~reference_solver.skfem.defects.PairTracker`. Energies per step (times 2, the upper
 half): F_LdG, F_e, and the dissipation (1/Gamma) int |d_t Q|^2 with the step's BDF rate.
-Backflow and the periodic box are the reference's only.
+With ``backflow`` the momentum balance with the nematic stress (21) and the molecular field H
+carried as a field: the full model's residual (:func:`reference_solver.dolfinx.full.residual`,
+the reference's terms advect_Q, corotation, nematic_stress, inertia) with phi = -1 everywhere.
+That uniform phi is a steady state of the Cahn-Hilliard pair (mu = f_0'(-1) = 0) which no term
+couples to the rest, so it solves the reference's problem without a phase module. There the walls
+also hold v = 0 and H = 0, the mirror line v_y = H_xy = 0, the pressure is pinned at (L, L), and
+the energies add F_kin, 2 eta D:D and Gamma H:H (the carried H). The periodic box is the
+reference's only.
 """
 
 from __future__ import annotations
 
 import time
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -36,8 +44,9 @@ from petsc4py import PETSc
 
 from lcverify import model as m
 from lcverify.model import tensor as T
+from lcverify.model.terms import Terms
 from lcverify.protocol import DefectProblem
-from reference_solver.dolfinx import adaptive, compat, nematic
+from reference_solver.dolfinx import adaptive, chns, compat, full, nematic
 from reference_solver.skfem import defects as reference
 from reference_solver.skfem import reduced
 from reference_solver.skfem.probes import zero_crossings
@@ -47,34 +56,43 @@ COPIES = 2.0  # the upper half of the mirror-symmetric pair
 SAMPLES = 2000  # as the reference's core_finder
 
 
+BACKFLOW_TERMS = Terms.only("advect_Q", "corotation", "nematic_stress", "inertia")  # the reference's
+
+
 def _check(p: DefectProblem) -> None:
-    if p.backflow or p.boundary != "dirichlet":
+    if p.boundary != "dirichlet":
         raise ValueError(
-            "the dolfinx defect solver runs Q alone between walls: it needs backflow = False and "
-            f"boundary = 'dirichlet', got backflow = {p.backflow!r}, boundary = {p.boundary!r}"
+            f"the dolfinx defect solver runs between walls: it needs boundary = 'dirichlet', got {p.boundary!r}"
         )
 
 
-def _rate(U, U1, U2, dt, a):
-    """d_t Q as the BDF rate (a0 Q + a1 Q1 + a2 Q2)/dt, a tensor of UFL expressions."""
-    Qs = [reduced.tensor([V[k] for k in range(3)], [0.0] * 3, [0.0] * 3, PLANAR, 0.0)[0] for V in (U, U1, U2)]
+def _tensor(q):
+    return reduced.tensor(list(q), [0.0] * 3, [0.0] * 3, PLANAR, 0.0)[0]
+
+
+def _rate(q, q1, q2, dt, a):
+    """d_t Q as the BDF rate (a0 Q + a1 Q1 + a2 Q2)/dt of three component lists (UFL)."""
+    Qs = [_tensor(v) for v in (q, q1, q2)]
     return [[(a[0] * Qs[0][i][j] + a[1] * Qs[1][i][j] + a[2] * Qs[2][i][j]) / dt for j in range(3)] for i in range(3)]
 
 
+def _dx(domain):
+    return ufl.Measure("dx", domain=domain, metadata={"quadrature_degree": nematic.QUADRATURE_DEGREE})
+
+
 def residual(U, U1, U2, test, c, dt, a, x):
-    """The weak form of the module docstring."""
+    """The weak form of the module docstring, Q alone (U in :func:`nematic.q_space`)."""
     Q, GQ = nematic.tensor_of([U[k] for k in range(3)], PLANAR, x[0])
     Psi, GPsi = nematic.tensor_of([test[k] for k in range(3)], PLANAR, x[0])
     M = m.molecular_field(1.0, Q, [0.0, 0.0, 0.0], T.zeros(), c, m.HOMEOTROPIC, m.THIRD_AXIS)
     flux = m.distortional_flux(1.0, GQ, c)
-    rate = _rate(U, U1, U2, dt, a)
+    rate = _rate([U[k] for k in range(3)], [U1[k] for k in range(3)], [U2[k] for k in range(3)], dt, a)
     form = 0.0
     for i in range(3):
         for j in range(3):
             form = form + (rate[i][j] - c.Gamma * M[i][j]) * Psi[i][j]
             form = form + c.Gamma * sum(flux[k][i][j] * GPsi[k][i][j] for k in range(3))
-    dx = ufl.Measure("dx", domain=x.ufl_domain(), metadata={"quadrature_degree": nematic.QUADRATURE_DEGREE})
-    return form * dx
+    return form * _dx(x.ufl_domain())
 
 
 def _initial(p: DefectProblem, q_e):
@@ -82,23 +100,94 @@ def _initial(p: DefectProblem, q_e):
     return [lambda X, k=k: reference.initial_q(X[0], X[1], p.d0, q_e)[k] for k in range(3)]
 
 
-def _boundary_conditions(W, domain, p: DefectProblem, initial):
-    L, fdim = p.domain_half, domain.topology.dim - 1
-    walls = dmesh.locate_entities_boundary(
-        domain, fdim, lambda X: (np.abs(X[0]) > L - 1e-9) | (X[1] > L - 1e-9)
-    )
-    line = dmesh.locate_entities_boundary(domain, fdim, lambda X: X[1] < 1e-12)
-    bcs = []
-    for k in range(3):
-        sub = W.sub(k)
-        space, _ = sub.collapse()
+class _Layout:
+    """The unknowns of one variant in a space W: U and its two past steps, the BDF Constants, the
+    residual, and where Q (and with backflow v, H) sit. ``q``: (sub-space, collapsed space,
+    parent dofs) per component of Q."""
+
+    def __init__(self, domain, p: DefectProblem, c):
+        self.domain, self.p, self.c = domain, p, c
+        self.backflow = p.backflow
+        self.W = full.mixed_space(domain) if self.backflow else nematic.q_space(domain)
+        self.U, self.U1, self.U2 = (fem.Function(self.W) for _ in range(3))
+        self.dt = fem.Constant(domain, PETSc.ScalarType(p.dt0))
+        self.a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (1.0, -1.0, 0.0)]
+        self.q = [self._component("Q", k) for k in range(3)]
+
+    def _sub(self, name, k=None):
+        if not self.backflow:
+            return self.W.sub(k)
+        sub = self.W.sub(full.FIELDS.index(name))
+        return sub if k is None else sub.sub(k)
+
+    def _component(self, name, k=None):
+        sub = self._sub(name, k)
+        space, dofs = sub.collapse()
+        return sub, space, np.asarray(dofs)
+
+    def fields(self, V):
+        """(Q components, v, H components) of a Function of W as UFL (v, H None without flow)."""
+        if not self.backflow:
+            return [V[k] for k in range(3)], None, None
+        parts = ufl.split(V)
+        return full._components(parts, "Q"), parts[0], full._components(parts, "H")
+
+    def residual(self):
+        x = ufl.SpatialCoordinate(self.domain)
+        U, U1, U2, dt, a = self.U, self.U1, self.U2, self.dt, self.a
+        if not self.backflow:
+            return residual(U, U1, U2, ufl.TestFunction(self.W), self.c, dt, a, x)
+        zero3 = [[0.0] * 3 for _ in range(3)]
+        srcs = {"v": [0.0, 0.0], "p": 0.0, "phi": 0.0, "mu": 0.0, "Q": zero3, "H": zero3}
+        problem = SimpleNamespace(coefficients=self.c, terms=BACKFLOW_TERMS, geometry=PLANAR, anchoring=m.HOMEOTROPIC)
+        return full.residual(U, U1, U2, ufl.TestFunctions(self.W), problem, dt, a, srcs, x)
+
+    def initial_state(self, initial) -> None:
+        """U1 = the initial Q (and phi = -1, the rest 0, with backflow)."""
+        for k, (_, space, dofs) in enumerate(self.q):
+            f = fem.Function(space)
+            f.interpolate(initial[k])
+            self.U1.x.array[dofs] = f.x.array
+        if self.backflow:
+            _, _, dofs = self._component("phi")
+            self.U1.x.array[dofs] = -1.0
+        self.U1.x.scatter_forward()
+
+    def boundary_conditions(self, initial):
+        """Walls |x| = L, y = L: Q = the initial Q (and v = 0, H = 0); the mirror line y = 0:
+        Q_xy = 0 (and v_y = H_xy = 0); with backflow the pressure at (L, L)."""
+        L, fdim = self.p.domain_half, self.domain.topology.dim - 1
+        walls = dmesh.locate_entities_boundary(
+            self.domain, fdim, lambda X: (np.abs(X[0]) > L - 1e-9) | (X[1] > L - 1e-9)
+        )
+        line = dmesh.locate_entities_boundary(self.domain, fdim, lambda X: X[1] < 1e-12)
+        held = [("Q", k, initial[k]) for k in range(3)]
+        zero_on_line = [("Q", 1)]
+        if self.backflow:
+            held += [("v", k, None) for k in range(2)] + [("H", k, None) for k in range(3)]
+            zero_on_line += [("v", 1), ("H", 1)]
+        bcs = []
+        for name, k, value in held:
+            bcs.append(self._dirichlet(name, k, walls, value))
+        for name, k in zero_on_line:
+            bcs.append(self._dirichlet(name, k, line, None))
+        if self.backflow:
+            sub, space, _ = self._component("p")
+            corner = fem.locate_dofs_geometrical((sub, space), lambda X: np.isclose(X[0], L) & np.isclose(X[1], L))
+            bcs.append(fem.dirichletbc(fem.Function(space), corner, sub))
+        return bcs
+
+    def _dirichlet(self, name, k, facets, value):
+        sub, space, _ = self._component(name, k)
         g = fem.Function(space)
-        g.interpolate(initial[k])
-        bcs.append(fem.dirichletbc(g, fem.locate_dofs_topological((sub, space), fdim, walls), sub))
-    sub = W.sub(1)
-    space, _ = sub.collapse()
-    bcs.append(fem.dirichletbc(fem.Function(space), fem.locate_dofs_topological((sub, space), fdim, line), sub))
-    return bcs
+        if value is not None:
+            g.interpolate(value)
+        dofs = fem.locate_dofs_topological((sub, space), self.domain.topology.dim - 1, facets)
+        return fem.dirichletbc(g, dofs, sub)
+
+    def owned_q(self):
+        """The owned entries of U.x.array that hold Q (the error estimate's)."""
+        return np.concatenate([dofs[: space.dofmap.index_map.size_local] for _, space, dofs in self.q])
 
 
 def p2_trace(s, f, xs):
@@ -118,41 +207,55 @@ def p2_trace(s, f, xs):
 class _Observer:
     """Cores, eigenvalue bounds and energies of the state in U (see the module docstring)."""
 
-    def __init__(self, U, U1, U2, c, dt, a, p: DefectProblem):
-        self.U, self.p, self.comm = U, p, U.function_space.mesh.comm
-        W = U.function_space
-        self.owned = W.dofmap.index_map.size_local * W.dofmap.index_map_bs
-        x = ufl.SpatialCoordinate(W.mesh)
-        Q, GQ = nematic.tensor_of([U[k] for k in range(3)], PLANAR, x[0])
-        rate = _rate(U, U1, U2, dt, a)
-        dx = ufl.Measure("dx", domain=W.mesh, metadata={"quadrature_degree": nematic.QUADRATURE_DEGREE})
+    def __init__(self, lay: _Layout, p: DefectProblem):
+        self.lay, self.U, self.comm = lay, lay.U, lay.domain.comm
+        c, dt, a = lay.c, lay.dt, lay.a
+        x = ufl.SpatialCoordinate(lay.domain)
+        q, v, h = lay.fields(lay.U)
+        Q, GQ = nematic.tensor_of(q, PLANAR, x[0])
+        dx = _dx(lay.domain)
         self.forms = {
             "F_LdG": fem.form(m.ldg_energy_density(Q, c) * dx),
             "F_e": fem.form(m.elastic_energy_density(GQ, c) * dx),
-            "diss_Q": fem.form(T.ddot(rate, rate) / c.Gamma * dx),
         }
+        if v is None:  # d_t Q = Gamma H: the step's BDF rate
+            rate = _rate(q, lay.fields(lay.U1)[0], lay.fields(lay.U2)[0], dt, a)
+            self.forms["diss_Q"] = fem.form(T.ddot(rate, rate) / c.Gamma * dx)
+        else:
+            H = _tensor(h)
+            D = m.rate_of_strain(chns.gradient(v, PLANAR, x[0]))
+            rho = m.density(1.0, c)  # equal densities: the constant
+            self.forms["F_kin"] = fem.form(0.5 * rho * (v[0] * v[0] + v[1] * v[1]) * dx)
+            self.forms["diss_visc"] = fem.form(T.ddot(m.viscous_stress(1.0, D, c), D) * dx)
+            self.forms["diss_Q"] = fem.form(c.Gamma * T.ddot(H, H) * dx)
+        self.rate_forms = {"diss_Q"} if v is None else set()
         self.xs = np.linspace(-p.d0 / 2 - 3.0, p.d0 / 2 + 3.0, SAMPLES)
         self.bounds = reference.EigenBounds()
 
+    def _on_line(self, k):
+        _, space, dofs = self.lay.q[k]
+        return compat.nodes_on_axis(space, self.U.x.array[dofs], 0, self.comm)
+
     def cores(self):
-        s, q = compat.nodes_on_axis(self.U.function_space, self.U.x.array, 0, self.comm)
-        return zero_crossings(self.xs, p2_trace(s, q[:, 0] - q[:, 2], self.xs))
+        (s, q0), (_, q2) = self._on_line(0), self._on_line(2)
+        return zero_crossings(self.xs, p2_trace(s, q0[:, 0] - q2[:, 0], self.xs))
 
     def track_bounds(self) -> None:
-        q = self.U.x.array[: self.owned].reshape(-1, 3)
-        self.bounds.add(q[:, 0], q[:, 1], q[:, 2], bool(np.all(np.isfinite(q))))
+        q = [self.U.x.array[dofs[: space.dofmap.index_map.size_local]] for _, space, dofs in self.lay.q]
+        self.bounds.add(*q, bool(all(np.all(np.isfinite(v)) for v in q)))
 
     def energies(self, moving: bool) -> dict:
+        """The reference's energy columns; without a step (t = 0) the BDF rate is taken as 0."""
         ints = {
             k: COPIES * self.comm.allreduce(fem.assemble_scalar(f), op=MPI.SUM)
             for k, f in self.forms.items()
-            if moving or k != "diss_Q"
+            if moving or k not in self.rate_forms
         }
-        diss = ints.get("diss_Q", 0.0)  # at t = 0 there is no step, as in the reference
+        kin, visc, diss_q = ints.get("F_kin", 0.0), ints.get("diss_visc", 0.0), ints.get("diss_Q", 0.0)
         F = ints["F_LdG"] + ints["F_e"]
-        energies = {"F_m": 0.0, "F_LdG": ints["F_LdG"], "F_e": ints["F_e"], "F_a": 0.0, "F_kin": 0.0}
-        rates = {"diss_CH": 0.0, "diss_visc": 0.0, "diss_Q": diss, "dissipation": diss}
-        return {**energies, "F": F, "E": F, **rates}
+        energies = {"F_m": 0.0, "F_LdG": ints["F_LdG"], "F_e": ints["F_e"], "F_a": 0.0, "F_kin": kin}
+        rates = {"diss_CH": 0.0, "diss_visc": visc, "diss_Q": diss_q, "dissipation": visc + diss_q}
+        return {**energies, "F": F, "E": F + kin, **rates}
 
     def global_bounds(self) -> dict:
         b = self.bounds
@@ -172,25 +275,20 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     c = reference.coefficients(p)
     skm = reference.mesh_for(p) if comm.rank == 0 else None
     domain = compat.mesh_from(comm, skm.p.T if skm is not None else None, skm.t.T if skm is not None else None)
-    W = nematic.q_space(domain)
-    U, U1, U2 = fem.Function(W), fem.Function(W), fem.Function(W)
-    x = ufl.SpatialCoordinate(domain)
-    dt = fem.Constant(domain, PETSc.ScalarType(p.dt0))
-    a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (1.0, -1.0, 0.0)]
+    lay = _Layout(domain, p, c)
     initial = _initial(p, c.q_e)
-    for k in range(3):
-        space, dofs = W.sub(k).collapse()
-        f = fem.Function(space)
-        f.interpolate(initial[k])
-        U1.x.array[np.asarray(dofs)] = f.x.array
-    U1.x.scatter_forward()
-    bcs = _boundary_conditions(W, domain, p, initial)
-    newton = compat.newton_solver(comm, residual(U, U1, U2, ufl.TestFunction(W), c, dt, a, x), U, bcs)
-    observe = _Observer(U, U1, U2, c, dt, a, p)
+    lay.initial_state(initial)
+    # the reference's Newton tolerance, on the step (1e-9 relative): with backflow the residual
+    # criterion (atol 1e-12) was not met at t = 0.93 of a short run however small the step
+    newton = compat.newton_solver(
+        comm, lay.residual(), lay.U, lay.boundary_conditions(initial), rtol=1e-9, atol=1e-12, criterion="incremental"
+    )
+    observe = _Observer(lay, p)
+    dofs = lay.W.dofmap.index_map.size_global * lay.W.dofmap.index_map_bs
     if progress:
-        progress(f"dolfinx defect pair d0 = {p.d0:g} ell_c: {W.dofmap.index_map.size_global * 3} DOFs")
+        progress(f"dolfinx defect pair d0 = {p.d0:g} ell_c, backflow {p.backflow}: {dofs} DOFs")
     pair = reference.PairTracker(p.d0)
-    U.x.array[:] = U1.x.array
+    lay.U.x.array[:] = lay.U1.x.array
 
     def on_step(t, moving=True):
         observe.track_bounds()
@@ -198,13 +296,13 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
 
     on_step(0.0, moving=False)
     stats = adaptive.integrate(
-        U, U1, U2, newton, a, dt, p.t_end, p.dt0, on_step, np.arange(observe.owned),
+        lay.U, lay.U1, lay.U2, newton, lay.a, lay.dt, p.t_end, p.dt0, on_step, lay.owned_q(),
         rtol=p.rtol, atol=p.rtol, dt_max=p.dt_max, progress=progress,
     )
     table = pd.DataFrame(pair.rows)
     t_ann, place = pair.annihilation(table)
     cost = {
-        "dofs": W.dofmap.index_map.size_global * W.dofmap.index_map_bs,
+        "dofs": dofs,
         "steps": stats.accepted,
         "rejected_steps": stats.rejected,
         "newton_iterations": stats.newton_iterations,
