@@ -233,12 +233,18 @@ if MPI.COMM_WORLD.rank == 0:
 """
 
 
+def _assert_same_under_mpi(tmp_path, name, script, inexact: int) -> None:
+    """The RESULT values of ``script`` on 1 and 2 processes: the first ``inexact`` equal to 1e-9
+    relative, the rest (counts) exactly."""
+    out = {n: text.split() for n, text in _result_lines(tmp_path, name, script).items()}
+    assert out[1][inexact:] == out[2][inexact:]
+    for serial, parallel in zip(out[1][:inexact], out[2][:inexact]):
+        assert float(parallel) == pytest.approx(float(serial), rel=1e-9)
+
+
 @pytest.mark.mpi
 def test_retraction_under_mpi_matches_serial(tmp_path):
-    out = {n: text.split() for n, text in _result_lines(tmp_path, "retraction.py", RETRACTION_SCRIPT).items()}
-    assert out[1][3] == out[2][3]
-    for serial, parallel in zip(out[1][:3], out[2][:3]):
-        assert float(parallel) == pytest.approx(float(serial), rel=1e-9)
+    _assert_same_under_mpi(tmp_path, "retraction.py", RETRACTION_SCRIPT, 3)
 
 
 @pytest.mark.parametrize("scene", ["mms-q-planar", "mms-q-axi"])
@@ -419,7 +425,4 @@ if MPI.COMM_WORLD.rank == 0:
 
 @pytest.mark.mpi
 def test_defect_pair_under_mpi_matches_serial(tmp_path):
-    out = {n: text.split() for n, text in _result_lines(tmp_path, "pair.py", DEFECT_SCRIPT).items()}
-    assert out[1][4:] == out[2][4:]  # steps and DOFs
-    for serial, parallel in zip(out[1][:4], out[2][:4]):
-        assert float(parallel) == pytest.approx(float(serial), rel=1e-9)
+    _assert_same_under_mpi(tmp_path, "pair.py", DEFECT_SCRIPT, 4)  # then the steps and DOFs

@@ -89,7 +89,7 @@ def integrate(
             est = 0.5  # the very first step has no predictor: accept, keep the step
         if est > 1.0:
             stats.rejected += 1
-            dt *= max(0.2, 0.9 * est ** (-1.0 / (order + 1)))
+            dt *= bdf.retry_factor(est, order)
             if dt < dt_min:
                 raise StepFailure(f"step {stats.accepted + 1} at t = {t:.6g}: error estimate {est:.3g} needs dt < {dt_min:g}")
             continue
@@ -103,7 +103,6 @@ def integrate(
             progress(f"t = {t:.4g} ({stats.accepted} steps, {stats.rejected} rejected, dt {dt:.3g})")
         if not go_on:
             break
-        factor = min(2.0, max(0.2, 0.9 * max(est, 1e-10) ** (-1.0 / (order + 1))))
-        dt *= 1.0 if 0.8 < factor < 1.5 else factor
+        dt *= bdf.next_step_factor(est, order)
     stats.wall_seconds = time.perf_counter() - start
     return stats

@@ -300,17 +300,5 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
         rtol=p.rtol, atol=p.rtol, dt_max=p.dt_max, progress=progress,
     )
     table = pd.DataFrame(pair.rows)
-    t_ann, place = pair.annihilation(table)
-    cost = {
-        "dofs": dofs,
-        "steps": stats.accepted,
-        "rejected_steps": stats.rejected,
-        "newton_iterations": stats.newton_iterations,
-        "wall_seconds": time.perf_counter() - start,
-        "annihilation_time": t_ann,
-        "annihilation_place": place,
-        "q_e": c.q_e,
-        "linear_solver": "mumps (PETSc)",
-        **observe.global_bounds(),
-    }
-    return table, cost
+    wall = time.perf_counter() - start
+    return table, pair.cost(table, dofs, stats, wall, c.q_e, observe.global_bounds(), linear_solver="mumps (PETSc)")

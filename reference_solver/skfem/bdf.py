@@ -43,3 +43,16 @@ def predictor(order: int, times: list[float], past: list[np.ndarray], t_new: flo
 
 
 ERROR_CONSTANT = {1: 1.0 / 3.0, 2: 2.0 / 11.0}
+
+
+def retry_factor(est: float, order: int) -> float:
+    """The step of a rejected step (est > 1) times this: 0.9 est^(-1/(k+1)), at least 0.2."""
+    return max(0.2, 0.9 * est ** (-1.0 / (order + 1)))
+
+
+def next_step_factor(est: float, order: int) -> float:
+    """The next step after an accepted one, as a multiple of it: 0.9 est^(-1/(k+1)) clipped to
+    [0.2, 2], and 1 for a change within (0.8, 1.5), which keeps the step (and a factorised
+    Jacobian that depends on it)."""
+    factor = min(2.0, max(0.2, 0.9 * max(est, 1e-10) ** (-1.0 / (order + 1))))
+    return 1.0 if 0.8 < factor < 1.5 else factor

@@ -202,19 +202,7 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     except _Annihilated:
         pass
     table = pd.DataFrame(pair.rows)
-    t_ann, place = pair.annihilation(table)
-    cost = {
-        "dofs": S.N,
-        "steps": stats.accepted,
-        "rejected_steps": stats.rejected,
-        "newton_iterations": stats.newton_iterations,
-        "wall_seconds": time.perf_counter() - start,
-        "annihilation_time": t_ann,
-        "annihilation_place": place,
-        "q_e": c.q_e,
-        **bounds.as_dict(),
-    }
-    return table, cost
+    return table, pair.cost(table, int(S.N), stats, time.perf_counter() - start, c.q_e, bounds.as_dict())
 
 
 class PairTracker:
@@ -252,6 +240,22 @@ class PairTracker:
             slope = np.polyfit(t2, d2, 1)[0]
             t_end = float(last.t - last.d**2 / slope) if slope < 0 else t_end
         return float(t_end), float((last.x_minus + last.x_plus) / 2)
+
+    def cost(self, table, dofs, stats, wall_seconds, q_e, bounds: dict, **extra) -> dict:
+        """The cost dict of a run (:class:`lcverify.protocol.DefectProblem`)."""
+        t_ann, place = self.annihilation(table)
+        return {
+            "dofs": dofs,
+            "steps": stats.accepted,
+            "rejected_steps": stats.rejected,
+            "newton_iterations": stats.newton_iterations,
+            "wall_seconds": wall_seconds,
+            "annihilation_time": t_ann,
+            "annihilation_place": place,
+            "q_e": q_e,
+            **extra,
+            **bounds,
+        }
 
 
 class EigenBounds:

@@ -190,7 +190,7 @@ def integrate(
             est = 0.5  # the very first step has no predictor: accept, keep the step
         if est > 1.0:
             stats.rejected += 1
-            dt *= max(0.2, 0.9 * est ** (-1.0 / (order + 1)))
+            dt *= bdf.retry_factor(est, order)
             if dt < dt_min:
                 stats.wall_seconds = wall_before + time.perf_counter() - start
                 raise StepFailure(
@@ -209,10 +209,7 @@ def integrate(
                 pending.pop(0)
             if progress and (not every_step or stats.accepted % 10 == 0):
                 progress(f"t = {t:.4g} ({stats.accepted} steps, {stats.rejected} rejected, dt {dt:.3g})")
-        factor = min(2.0, max(0.2, 0.9 * max(est, 1e-10) ** (-1.0 / (order + 1))))
-        if 0.8 < factor < 1.5:
-            factor = 1.0  # keep dt (and the factorised Jacobian) for small changes
-        dt *= factor
+        dt *= bdf.next_step_factor(est, order)
         if checkpoint is not None and stats.accepted % checkpoint_every == 0:
             stats.wall_seconds = wall_before + time.perf_counter() - start
             save_checkpoint(checkpoint, t, dt, times, past, stats, payload())
