@@ -31,6 +31,7 @@ reference's only.
 
 from __future__ import annotations
 
+import math
 import time
 from types import SimpleNamespace
 
@@ -113,6 +114,7 @@ class _Layout:
         self.dt = fem.Constant(domain, PETSc.ScalarType(p.dt0))
         self.a = [fem.Constant(domain, PETSc.ScalarType(w)) for w in (1.0, -1.0, 0.0)]
         self.q = [self._component("Q", k) for k in range(3)]
+        self.owned = self.W.dofmap.index_map.size_local * self.W.dofmap.index_map_bs
 
     def _sub(self, name, k=None):
         if not self.backflow:
@@ -278,10 +280,14 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     lay = _Layout(domain, p, c)
     initial = _initial(p, c.q_e)
     lay.initial_state(initial)
-    # the reference's Newton tolerance, on the step (1e-9 relative): with backflow the residual
-    # criterion (atol 1e-12) was not met at t = 0.93 of a short run however small the step
+    # Newton stops on the step, as the reference's (1e-9 relative to the state): dolfinx's rtol is
+    # relative to the first step, which the predictor already makes round-off (1e-11) late in a
+    # run, so the tolerance is absolute: 1e-9 |U_0|. The residual criterion (atol 1e-12) was not met
+    # at t = 0.93 of a short backflow run, nor atol 1e-12 on the step at t = 2.89, however small dt.
+    size = math.sqrt(comm.allreduce(float(np.sum(lay.U1.x.array[: lay.owned] ** 2))))
     newton = compat.newton_solver(
-        comm, lay.residual(), lay.U, lay.boundary_conditions(initial), rtol=1e-9, atol=1e-12, criterion="incremental"
+        comm, lay.residual(), lay.U, lay.boundary_conditions(initial), rtol=1e-14, atol=1e-9 * size,
+        criterion="incremental",
     )
     observe = _Observer(lay, p)
     dofs = lay.W.dofmap.index_map.size_global * lay.W.dofmap.index_map_bs
