@@ -151,6 +151,9 @@ class Retraction(Scene):
         "reynolds": Setting(0.0, "rho sigma R / eta_host^2 (0: Stokes limit)", low=0.0, high=100.0),
         "domain_half": Setting(4.0, "half edge of the box, in R", low=2.0, high=10.0),
         "cells_per_eps": Setting(2.0, "fine-mesh cells per eps", low=0.5, high=8.0),
+        "rtol": Setting(
+            1e-3, "tolerance of the adaptive time step's local error (RetractionProblem.rtol)", low=1e-6, high=1e-1
+        ),
         "rungs": Setting(
             1,
             "cahn ladder: rungs cahn 2^(rungs-1), ..., cahn (judged: the finest); 3 rungs add the "
@@ -204,6 +207,7 @@ class Retraction(Scene):
                     outputs,
                     settings["domain_half"],
                     settings["cells_per_eps"],
+                    rtol=settings["rtol"],
                 )
                 name = "retraction" if len(ladder) == 1 else f"retraction-cahn{cahn:g}"
                 table, c = solve(prob, progress=progress, **_checkpoint(workdir, name))
