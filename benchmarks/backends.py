@@ -6,13 +6,15 @@ mpirun -n 1 and -n 2.
     .venv/bin/python benchmarks/backends.py chns [cells per side ...]
     .venv/bin/python benchmarks/backends.py q [cells per side ...]
     .venv/bin/python benchmarks/backends.py retraction-axi|retraction-planar [cahn ...]
+    .venv/bin/python benchmarks/backends.py defects [d0 ...]
 
 ``saturn``: the Saturn ring (default a/ell_c 10, 2 cells per ell_c). ``chns``: one BDF1 step of
 the all-terms Cahn-Hilliard-Navier-Stokes MMS problem of mms-chns-axi (default 16 32 64 cells
 per side), with its v L2 error; ``q``: the same for mms-q-axi (Q alone, phi and v prescribed),
 with its Q L2 error; ``retraction-axi``, ``retraction-planar``: the whole scene at its default
-settings and the given cahn (default 0.04), with the error of tau it leaves, i.e. the time
-to reach the scene's accuracy; and the seconds per Newton iteration (scikit-fem keeps its
+settings and the given cahn (default 0.04), with the error of tau it leaves, and ``defects``
+the defect-annihilation scene at the given d0 (default 6), with its annihilation time: the
+time to reach the scene's accuracy, and how many of its checks passed; and the seconds per Newton iteration (scikit-fem keeps its
 factorised Jacobian across iterations, dolfinx refactorises at each).
 
 Needs .venv (scikit-fem with PARDISO) and .venv-dolfinx (`make dolfinx`). Each case runs in
@@ -59,19 +61,27 @@ if rank == 0:
     print(f"RESULT {field}_L2={{r.errors[('{field}', 'L2')]:.6e}} dofs={{r.dofs}}"
           f" newton={{r.newton_iterations}} solve_s={{r.wall_seconds:.2f}}")
 """
-#: the whole scene at one cahn: the time to reach its accuracy, with the error it leaves
-RETRACTION = """
+#: a whole scene at one setting: the time to reach its accuracy, with what it judged
+SCENE = """
 from lcverify import scenes
-s = scenes.get("newtonian-retraction-{geometry}")
-solver = "reference_solver.{solver}"
-run = s.run(0, s.resolve({{"cahn": sys.argv[1], "solver": solver}}))
-tau = run.parameters["tau_theory"]
+s = scenes.get("{scene}")
+run = s.run(0, s.resolve({{"{knob}": sys.argv[1], "solver": "reference_solver.{solver}"}}))
+passed = sum(v.passed for v in s.checks(run))
+if "tau_theory" in run.parameters:  # a retraction: the error of tau
+    tau = run.parameters["tau_theory"]
+    headline = f"tau_error={{s.fitted_decay_time(run.observables, tau) / tau - 1:.5f}}"
+else:  # a defect pair: the annihilation time on the finest mesh
+    ladder = run.tables["ladder"]
+    headline = f"t_annihilation={{ladder[ladder.ladder == 'mesh'].annihilation_time.iloc[-1]:.6f}}"
 if rank == 0:
-    print(f"RESULT tau_error={{s.fitted_decay_time(run.observables, tau) / tau - 1:.5f}} dofs={{run.cost.dofs}}"
-          f" steps={{run.cost.steps}} newton={{run.cost.newton_iterations}} solve_s={{run.cost.wall_seconds:.2f}}")
+    print(f"RESULT {{headline}} checks_passed={{passed}} dofs={{run.cost.dofs}} steps={{run.cost.steps}}"
+          f" newton={{run.cost.newton_iterations}} solve_s={{run.cost.wall_seconds:.2f}}")
 """
-SCRIPTS["retraction-axi"] = HEADER + RETRACTION.replace("{geometry}", "axi")
-SCRIPTS["retraction-planar"] = HEADER + RETRACTION.replace("{geometry}", "planar")
+for _geometry in ("axi", "planar"):
+    SCRIPTS[f"retraction-{_geometry}"] = HEADER + SCENE.replace("{scene}", f"newtonian-retraction-{_geometry}").replace(
+        "{knob}", "cahn"
+    )
+SCRIPTS["defects"] = HEADER + SCENE.replace("{scene}", "defect-annihilation").replace("{knob}", "d0")
 SCRIPTS["chns"] = HEADER + MMS.replace("{scene}", "mms-chns-axi").replace("{field}", "v")
 SCRIPTS["q"] = HEADER + MMS.replace("{scene}", "mms-q-axi").replace("{field}", "Q")
 #: the scikit-fem and the dolfinx module of each case
@@ -81,6 +91,7 @@ SOLVERS = {
     "q": ("skfem.mms_full", "dolfinx.nematic"),
     "retraction-axi": ("skfem.drop:solve_retraction", "dolfinx.retraction:solve_retraction"),
     "retraction-planar": ("skfem.drop:solve_retraction", "dolfinx.retraction:solve_retraction"),
+    "defects": ("skfem.defects:solve", "dolfinx.defects:solve"),
 }
 
 
@@ -134,9 +145,10 @@ def main(argv) -> None:
         args = rest[:2] if len(rest) >= 2 else ["10", "2"]
         table(f"Saturn ring a/ell_c = {args[0]}, {args[1]} cells per ell_c", compare(case, args))
         return
-    if case.startswith("retraction"):
-        for cahn in rest or ["0.04"]:
-            table(f"{case}, the scene at cahn {cahn} (default settings)", compare(case, [cahn]))
+    if case.startswith("retraction") or case == "defects":
+        knob, default = ("d0", "6") if case == "defects" else ("cahn", "0.04")
+        for value in rest or [default]:
+            table(f"{case}, the scene at {knob} {value} (otherwise its defaults)", compare(case, [value]))
         return
     what = {"chns": "CHNS MMS (mms-chns-axi", "q": "Q MMS (mms-q-axi"}[case]
     for n in rest or ["16", "32", "64"]:
