@@ -28,8 +28,12 @@ cahn 0.08, 0.04, 0.02, axisymmetric (L = 8) +6.8 %, +3.6 %, +2.0 %, extrapolated
 planar (L = 10) +1.7 %, +1.5 %, +1.0 %, extrapolated +0.28 %. Hence level 0 is cahn 0.02
 axisymmetric and 0.04 planar. With the planar preset's gamma_0 (``mobility_factor`` = 1) the
 Cahn-Hilliard diffusion, about -4 % at cahn 0.04 and O(eps^2), cancels most of the width term
-there (+0.1 %, in 47 s), but the error then rises again over the ladder
-(docs/retraction_theory.md, "Cost and accuracy").
+there (+0.1 %, in 44 s), but the error then rises again over the ladder
+(docs/retraction_theory.md, "Cost and accuracy"). These errors include the time error of the
+step control (``rtol`` 1e-3), which is negative and grows as eps falls: with rtol 2.5e-4 the
+axisymmetric ladder is +6.8 %, +3.7 %, +2.35 % and its extrapolation +1.18 %; most of what
+is left is a term first order in both D0 and eps (docs/retraction_theory.md, "The time-step
+tolerance and the finite D0 at the fine rungs").
 Cost at the default level on this 2-core machine (band mesh, Jacobian reuse): about 200 s wall
 (axisymmetric, 111 k DOFs), 45 s (planar, 45 k DOFs); the three-rung ladders about 5 and 4
 minutes.
