@@ -14,8 +14,9 @@ per side), with its v L2 error; ``q``: the same for mms-q-axi (Q alone, phi and 
 with its Q L2 error; ``retraction-axi``, ``retraction-planar``: the whole scene at its default
 settings and the given cahn (default 0.04), with the error of tau it leaves, and ``defects``
 the defect-annihilation scene at the given d0 (default 6), with its annihilation time: the
-time to reach the scene's accuracy, and how many of its checks passed; and the seconds per Newton iteration (scikit-fem keeps its
-factorised Jacobian across iterations, dolfinx refactorises at each).
+time to reach the scene's accuracy, and how many of its checks passed; and the seconds per
+Newton iteration (scikit-fem keeps its factorised Jacobian across iterations, dolfinx
+refactorises at each).
 
 Needs .venv (scikit-fem with PARDISO) and .venv-dolfinx (`make dolfinx`). Each case runs in
 its own process; the table gives the ratios to the scikit-fem run.
@@ -78,9 +79,8 @@ if rank == 0:
           f" newton={{run.cost.newton_iterations}} solve_s={{run.cost.wall_seconds:.2f}}")
 """
 for _geometry in ("axi", "planar"):
-    SCRIPTS[f"retraction-{_geometry}"] = HEADER + SCENE.replace("{scene}", f"newtonian-retraction-{_geometry}").replace(
-        "{knob}", "cahn"
-    )
+    _scene = SCENE.replace("{scene}", f"newtonian-retraction-{_geometry}")
+    SCRIPTS[f"retraction-{_geometry}"] = HEADER + _scene.replace("{knob}", "cahn")
 SCRIPTS["defects"] = HEADER + SCENE.replace("{scene}", "defect-annihilation").replace("{knob}", "d0")
 SCRIPTS["chns"] = HEADER + MMS.replace("{scene}", "mms-chns-axi").replace("{field}", "v")
 SCRIPTS["q"] = HEADER + MMS.replace("{scene}", "mms-q-axi").replace("{field}", "Q")

@@ -419,7 +419,8 @@ from reference_solver.dolfinx.defects import solve
 table, cost = solve(DefectProblem(**{SHORT_PAIR!r}))
 if MPI.COMM_WORLD.rank == 0:
     last = table.iloc[-1]
-    print(f"RESULT {{last.x_minus!r}} {{last.x_plus!r}} {{last.E!r}} {{cost['eig_min']!r}} {{cost['steps']}} {{cost['dofs']}}")
+    print(f"RESULT {{last.x_minus!r}} {{last.x_plus!r}} {{last.E!r}} {{cost['eig_min']!r}}"
+          f" {{cost['steps']}} {{cost['dofs']}}")
 """
 
 

@@ -23,7 +23,7 @@ within 1 %.
 Mobility: gamma = gamma_0 (eps/eps_0)^2 (Magaletti et al. 2013) with eps_0 = 0.02 R and
 gamma_0 = 4e-5 in these units (stress sigma/R), the paper's axisymmetric appendix mobility
 4e-15 m^2/(Pa s), in both geometries (``mobility_factor`` = 0.1 times the planar preset's
-4e-4). The error is then the interface width's, first order in eps: lambda = 1, D0 = 0.05,
+4e-4). The error then falls at about first order in eps: lambda = 1, D0 = 0.05,
 cahn 0.08, 0.04, 0.02, axisymmetric (L = 8) +6.8 %, +3.6 %, +2.0 %, extrapolated +0.34 %;
 planar (L = 10) +1.7 %, +1.5 %, +1.0 %, extrapolated +0.28 %. Hence level 0 is cahn 0.02
 axisymmetric and 0.04 planar. With the planar preset's gamma_0 (``mobility_factor`` = 1) the
@@ -59,8 +59,8 @@ VOLUME_TOL = 0.01
 EXTRAPOLATED_TOL = 0.01
 EPS0, GAMMA0 = 0.02, 4e-4
 #: the scenes' gamma_0 is MOBILITY_FACTOR * GAMMA0 = 4e-5, the axisymmetric appendix mobility: there
-#: the Cahn-Hilliard diffusion (no counterpart in Stokes theory) is a tenth of the width error, which
-#: leaves an error first order in eps that shrinks over the ladder (docs/retraction_theory.md)
+#: the Cahn-Hilliard diffusion (no counterpart in Stokes theory) is a tenth as large, which leaves
+#: an error about first order in eps that shrinks over the ladder (docs/retraction_theory.md)
 MOBILITY_FACTOR = 0.1
 #: the powers of eps in the decay rate's error, leading first (see extrapolate_decay_time)
 RATE_ERROR_ORDERS = (1.0, 2.0)
@@ -156,7 +156,10 @@ class Retraction(Scene):
         "domain_half": Setting(4.0, "half edge of the box, in R", low=2.0, high=10.0),
         "cells_per_eps": Setting(2.0, "fine-mesh cells per eps", low=0.5, high=8.0),
         "rtol": Setting(
-            1e-3, "tolerance of the adaptive time step's local error (RetractionProblem.rtol)", low=1e-6, high=1e-1
+            1e-3,
+            "tolerance of the adaptive time step's local error (RetractionProblem.rtol)",
+            low=1e-6,
+            high=1e-1,
         ),
         "rungs": Setting(
             1,
@@ -427,7 +430,7 @@ class RetractionAxi(Retraction):
     # Walls at L slow the decay: at cahn 0.04 the error was +3.3 % with L = 4 and +1.0 % with L = 8
     # (uniform fine square); with the band mesh +0.68 % (L = 8) and +0.44 % (L = 12) (the planar
     # preset's gamma_0, fit of ln D).
-    # The width error is +3.6 % at cahn 0.04 (mobility_factor 0.1), +2.0 % at 0.02: level 0 is 0.02.
+    # The error is +3.6 % at cahn 0.04 (mobility_factor 0.1), +2.0 % at 0.02: level 0 is 0.02.
     settings = {
         **Retraction.settings,
         "domain_half": Setting(8.0, "half edge of the box, in R", low=2.0, high=20.0),

@@ -21,7 +21,9 @@ from reference_solver.skfem import bdf
 from reference_solver.skfem.stepper import StepFailure, StepStats
 
 
-def _set_weights(a_consts, dt_const, order: int, omega: float, dt: float) -> None:
+def set_bdf_weights(a_consts, dt_const, order: int, omega: float, dt: float) -> None:
+    """The Constants of a residual's rate (a0 U + a1 U1 + a2 U2)/dt: BDF``order`` with step
+    ratio ``omega`` = dt / dt_previous (a2 = 0 for BDF1), and dt."""
     for const, w in zip(a_consts, (*bdf.weights(order, omega), 0.0)[:3]):
         const.value = w
     dt_const.value = dt
@@ -65,11 +67,13 @@ def integrate(
         dt = min(dt, dt_max, t_end - t)
         order = 1 if len(past) < 2 else 2
         omega = dt / (times[0] - times[1]) if order == 2 else 1.0
-        _set_weights(a_consts, dt_const, order, omega, dt)
+        set_bdf_weights(a_consts, dt_const, order, omega, dt)
         U1.x.array[:] = past[0]
         if order == 2:
             U2.x.array[:] = past[1]
-        U.x.array[:] = bdf.predictor(min(order, len(past) - 1), times, past, t + dt) if len(past) > 1 else past[0]
+        U.x.array[:] = (
+            bdf.predictor(min(order, len(past) - 1), times, past, t + dt) if len(past) > 1 else past[0]
+        )
         try:
             its, converged = newton.solve(U)
         except RuntimeError:  # PETSc's Newton raises when it does not converge
@@ -80,7 +84,9 @@ def integrate(
             stats.rejected += 1
             dt /= 4.0
             if dt < dt_min:
-                raise StepFailure(f"step {stats.accepted + 1} at t = {t:.6g}: Newton failed and dt fell below {dt_min:g}")
+                raise StepFailure(
+                    f"step {stats.accepted + 1} at t = {t:.6g}: Newton failed and dt fell below {dt_min:g}"
+                )
             continue
         x = U.x.array
         if len(past) >= order + 1 or (order == 1 and len(past) >= 2):
@@ -91,7 +97,10 @@ def integrate(
             stats.rejected += 1
             dt *= bdf.retry_factor(est, order)
             if dt < dt_min:
-                raise StepFailure(f"step {stats.accepted + 1} at t = {t:.6g}: error estimate {est:.3g} needs dt < {dt_min:g}")
+                raise StepFailure(
+                    f"step {stats.accepted + 1} at t = {t:.6g}: error estimate {est:.3g} "
+                    f"needs dt < {dt_min:g}"
+                )
             continue
         t += dt
         stats.accepted += 1

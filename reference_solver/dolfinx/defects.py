@@ -14,11 +14,12 @@ initial director field and boundary conditions: the walls |x| = L and y = L hold
 the mirror line y = 0 has Q_xy = 0. Adaptive BDF1/BDF2 with the reference's error control
 (:mod:`reference_solver.dolfinx.adaptive`, rtol = atol = the problem's rtol, on Q).
 
-Cores: the sign changes of Q_xx - Q_yy on y = 0, sampled at the reference's 2000 points from
-the P2 trace along the line (the field's own quadratic on each edge) and interpolated as the
-reference does; the pair, the annihilation time and place by the reference's
-:class:`~reference_solver.skfem.defects.PairTracker`. Energies per step (times 2, the upper
-half): F_LdG, F_e, and the dissipation (1/Gamma) int |d_t Q|^2 with the step's BDF rate.
+Cores: the sign changes of Q_xx - Q_yy on y = 0, sampled from the P2 trace along the line (the
+field's own quadratic on each edge) at the reference's points
+(:func:`~reference_solver.skfem.defects.core_samples`) and interpolated as it does; the pair, the
+annihilation time and place by the reference's :class:`~reference_solver.skfem.defects.PairTracker`.
+Energies per step (times 2, the upper half): F_LdG, F_e, and the dissipation
+(1/Gamma) int |d_t Q|^2 with the step's BDF rate.
 With ``backflow`` the momentum balance with the nematic stress (21) and the molecular field H
 carried as a field: the full model's residual (:func:`reference_solver.dolfinx.full.residual`,
 the reference's terms advect_Q, corotation, nematic_stress, inertia) with phi = -1 everywhere.
@@ -45,25 +46,21 @@ from petsc4py import PETSc
 
 from lcverify import model as m
 from lcverify.model import tensor as T
-from lcverify.model.terms import Terms
 from lcverify.protocol import DefectProblem
 from reference_solver.dolfinx import adaptive, chns, compat, full, nematic
 from reference_solver.skfem import defects as reference
 from reference_solver.skfem import reduced
 from reference_solver.skfem.probes import zero_crossings
 
-PLANAR = "planar"
+PLANAR = reduced.PLANAR
 COPIES = 2.0  # the upper half of the mirror-symmetric pair
-SAMPLES = 2000  # as the reference's core_finder
-
-
-BACKFLOW_TERMS = Terms.only("advect_Q", "corotation", "nematic_stress", "inertia")  # the reference's
 
 
 def _check(p: DefectProblem) -> None:
     if p.boundary != "dirichlet":
         raise ValueError(
-            f"the dolfinx defect solver runs between walls: it needs boundary = 'dirichlet', got {p.boundary!r}"
+            "the dolfinx defect solver runs between walls: it needs boundary = 'dirichlet', "
+            f"got {p.boundary!r}"
         )
 
 
@@ -74,7 +71,10 @@ def _tensor(q):
 def _rate(q, q1, q2, dt, a):
     """d_t Q as the BDF rate (a0 Q + a1 Q1 + a2 Q2)/dt of three component lists (UFL)."""
     Qs = [_tensor(v) for v in (q, q1, q2)]
-    return [[(a[0] * Qs[0][i][j] + a[1] * Qs[1][i][j] + a[2] * Qs[2][i][j]) / dt for j in range(3)] for i in range(3)]
+    return [
+        [(a[0] * Qs[0][i][j] + a[1] * Qs[1][i][j] + a[2] * Qs[2][i][j]) / dt for j in range(3)]
+        for i in range(3)
+    ]
 
 
 def _dx(domain):
@@ -141,7 +141,9 @@ class _Layout:
             return residual(U, U1, U2, ufl.TestFunction(self.W), self.c, dt, a, x)
         zero3 = [[0.0] * 3 for _ in range(3)]
         srcs = {"v": [0.0, 0.0], "p": 0.0, "phi": 0.0, "mu": 0.0, "Q": zero3, "H": zero3}
-        problem = SimpleNamespace(coefficients=self.c, terms=BACKFLOW_TERMS, geometry=PLANAR, anchoring=m.HOMEOTROPIC)
+        problem = SimpleNamespace(
+            coefficients=self.c, terms=reference.BACKFLOW_TERMS, geometry=PLANAR, anchoring=m.HOMEOTROPIC
+        )
         return full.residual(U, U1, U2, ufl.TestFunctions(self.W), problem, dt, a, srcs, x)
 
     def initial_state(self, initial) -> None:
@@ -175,7 +177,9 @@ class _Layout:
             bcs.append(self._dirichlet(name, k, line, None))
         if self.backflow:
             sub, space, _ = self._component("p")
-            corner = fem.locate_dofs_geometrical((sub, space), lambda X: np.isclose(X[0], L) & np.isclose(X[1], L))
+            corner = fem.locate_dofs_geometrical(
+                (sub, space), lambda X: np.isclose(X[0], L) & np.isclose(X[1], L)
+            )
             bcs.append(fem.dirichletbc(fem.Function(space), corner, sub))
         return bcs
 
@@ -231,7 +235,7 @@ class _Observer:
             self.forms["diss_visc"] = fem.form(T.ddot(m.viscous_stress(1.0, D, c), D) * dx)
             self.forms["diss_Q"] = fem.form(c.Gamma * T.ddot(H, H) * dx)
         self.rate_forms = {"diss_Q"} if v is None else set()
-        self.xs = np.linspace(-p.d0 / 2 - 3.0, p.d0 / 2 + 3.0, SAMPLES)
+        self.xs = reference.core_samples(p)
         self.bounds = reference.EigenBounds()
 
     def _on_line(self, k):
@@ -276,7 +280,9 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     comm = MPI.COMM_WORLD
     c = reference.coefficients(p)
     skm = reference.mesh_for(p) if comm.rank == 0 else None
-    domain = compat.mesh_from(comm, skm.p.T if skm is not None else None, skm.t.T if skm is not None else None)
+    domain = compat.mesh_from(
+        comm, skm.p.T if skm is not None else None, skm.t.T if skm is not None else None
+    )
     lay = _Layout(domain, p, c)
     initial = _initial(p, c.q_e)
     lay.initial_state(initial)
@@ -286,7 +292,12 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     # at t = 0.93 of a short backflow run, nor atol 1e-12 on the step at t = 2.89, however small dt.
     size = math.sqrt(comm.allreduce(float(np.sum(lay.U1.x.array[: lay.owned] ** 2))))
     newton = compat.newton_solver(
-        comm, lay.residual(), lay.U, lay.boundary_conditions(initial), rtol=1e-14, atol=1e-9 * size,
+        comm,
+        lay.residual(),
+        lay.U,
+        lay.boundary_conditions(initial),
+        rtol=1e-14,
+        atol=1e-9 * size,
         criterion="incremental",
     )
     observe = _Observer(lay, p)
@@ -302,9 +313,23 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
 
     on_step(0.0, moving=False)
     stats = adaptive.integrate(
-        lay.U, lay.U1, lay.U2, newton, lay.a, lay.dt, p.t_end, p.dt0, on_step, lay.owned_q(),
-        rtol=p.rtol, atol=p.rtol, dt_max=p.dt_max, progress=progress,
+        lay.U,
+        lay.U1,
+        lay.U2,
+        newton,
+        lay.a,
+        lay.dt,
+        p.t_end,
+        p.dt0,
+        on_step,
+        lay.owned_q(),
+        rtol=p.rtol,
+        atol=p.rtol,
+        dt_max=p.dt_max,
+        progress=progress,
     )
     table = pd.DataFrame(pair.rows)
     wall = time.perf_counter() - start
-    return table, pair.cost(table, dofs, stats, wall, c.q_e, observe.global_bounds(), linear_solver="mumps (PETSc)")
+    return table, pair.cost(
+        table, dofs, stats, wall, c.q_e, observe.global_bounds(), linear_solver="mumps (PETSc)"
+    )

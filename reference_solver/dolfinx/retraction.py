@@ -35,8 +35,7 @@ from petsc4py import PETSc
 from lcverify import model as m
 from lcverify.model import tensor as T
 from lcverify.protocol import RetractionProblem
-from reference_solver.dolfinx import chns, compat
-from reference_solver.skfem import bdf
+from reference_solver.dolfinx import adaptive, chns, compat
 from reference_solver.skfem import drop as reference
 from reference_solver.skfem.kinematics import whole_domain_copies
 
@@ -210,9 +209,7 @@ def solve_retraction(p: RetractionProblem, progress=None, checkpoint=None, dt0=D
     while t < p.t_end - 1e-12:
         h = min(step, p.t_end - t)
         order, omega = (1, 1.0) if prev_dt is None else (2, h / prev_dt)
-        for const, w in zip(a_bdf, (*bdf.weights(order, omega), 0.0)[:3]):
-            const.value = w
-        dt.value = h
+        adaptive.set_bdf_weights(a_bdf, dt, order, omega, h)
         U.x.array[:] = U1.x.array
         its, converged = newton.solve(U)
         if not converged:

@@ -121,9 +121,18 @@ def initial_q(x, y, d0, q_e):
     return (q_e * (nx * nx - 1 / 3), q_xy, q_e * (ny * ny - 1 / 3))
 
 
-def core_finder(S, p: DefectProblem, samples: int = 2000):
+#: the momentum balance's terms with backflow (no phase module, so no Korteweg force)
+BACKFLOW_TERMS = Terms.only("advect_Q", "corotation", "nematic_stress", "inertia")
+
+
+def core_samples(p: DefectProblem, samples: int = 2000) -> np.ndarray:
+    """The x of the points on y = 0 where the cores are looked for: 3 ell_c beyond the pair."""
+    return np.linspace(-p.d0 / 2 - 3.0, p.d0 / 2 + 3.0, samples)
+
+
+def core_finder(S, p: DefectProblem):
     """x -> x positions of the sign changes of Q_xx - Q_yy on y = 0, interpolated (sorted)."""
-    xs = np.linspace(-p.d0 / 2 - 3.0, p.d0 / 2 + 3.0, samples)
+    xs = core_samples(p)
     probes = S.bases["q0"].probes(np.vstack([xs, np.full_like(xs, 1e-12)]))
 
     def find(x):
@@ -141,7 +150,7 @@ def solve(p: DefectProblem, progress=None, checkpoint=None):
     c = coefficients(p)
     mesh = mesh_for(p)
     modules = ("flow", "nematic") if p.backflow else ("nematic",)
-    terms = Terms.only("advect_Q", "corotation", "nematic_stress", "inertia") if p.backflow else Terms.none()
+    terms = BACKFLOW_TERMS if p.backflow else Terms.none()
     system = FullModel(mesh, c, PLANAR, modules, terms)
     S = system.S
     b = S.bases["q0"]
