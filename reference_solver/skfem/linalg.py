@@ -24,6 +24,13 @@ import scipy.sparse.linalg as spla
 
 ORDER = ("pardiso", "mumps", "superlu")
 
+# MKL's conditional numerical reproducibility, set before pypardiso loads MKL: without it the
+# threaded PARDISO factorisation of the same matrix differs between runs at 4e-13 relative (the
+# mms-poisson-planar rung h = 1/32 of levels 0 and 1 did in 5 of 8 runs), so two runs of one
+# problem are not the same to the bit. "AUTO" keeps the processor's best code path; the
+# factorisation at 280 836 unknowns took 2.42 s with it and 2.54 s without.
+os.environ.setdefault("MKL_CBWR", "AUTO")
+
 
 @functools.lru_cache
 def available() -> tuple[str, ...]:
