@@ -41,7 +41,9 @@ minutes.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import time
 
 import numpy as np
 import pandas as pd
@@ -57,6 +59,9 @@ RATE_TOL = 0.03
 FIT_WINDOW = (0.25, 2.0)
 VOLUME_TOL = 0.01
 EXTRAPOLATED_TOL = 0.01
+#: the step control's tolerance: at 1e-3 its time error in tau grew as eps fell (-0.35 % at cahn
+#: 0.02, -0.83 % at 0.01, axisymmetric) and the energy budget failed at cahn 0.01
+RTOL = 2.5e-4
 EPS0, GAMMA0 = 0.02, 4e-4
 #: the scenes' gamma_0 is MOBILITY_FACTOR * GAMMA0 = 4e-5, the axisymmetric appendix mobility: there
 #: the Cahn-Hilliard diffusion (no counterpart in Stokes theory) is a tenth as large, which leaves
@@ -64,6 +69,8 @@ EPS0, GAMMA0 = 0.02, 4e-4
 MOBILITY_FACTOR = 0.1
 #: the powers of eps in the decay rate's error, leading first (see extrapolate_decay_time)
 RATE_ERROR_ORDERS = (1.0, 2.0)
+#: the signs of D0 a rung runs: the prolate drop alone, or with the oblate one of the same |D0|
+SHAPES = {"prolate": (1.0,), "prolate+oblate": (1.0, -1.0)}
 
 
 def mobility(cahn: float) -> float:
@@ -98,6 +105,63 @@ def fit_decay_time(t, D, t_lo, t_hi) -> float:
     return -1.0 / slope
 
 
+def pair_decay_time(taus) -> float:
+    r"""The decay time of the mean rate, 1/tau = (1/tau_+ + 1/tau_-)/2 (one tau: itself).
+
+    An axisymmetric drop's rate has a term first order in the amplitude: prolate (D0 > 0) and
+    oblate (D0 < 0) drops are not mirror images, so k(D0) = k_0 (1 + c D0 + O(D0^2)), and the
+    mean of k(D0) and k(-D0) is k_0 (1 + O(D0^2)) (docs/retraction_theory.md, "Prolate and
+    oblate"). NaN when any fit failed.
+    """
+    taus = np.asarray(taus, dtype=float)
+    if taus.size == 0 or not np.all(np.isfinite(taus)) or np.any(taus <= 0):
+        return math.nan
+    return float(1.0 / np.mean(1.0 / taus))
+
+
+class _QueueProgress:
+    """A picklable progress callback for a worker process: its lines, labelled, into a queue."""
+
+    def __init__(self, queue, label):
+        self.queue, self.label = queue, label
+
+    def __call__(self, message):
+        self.queue.put(f"{self.label}: {message}")
+
+
+def solve_all(solve, problems, names, progress=None, workdir=None, processes=1):
+    """[(table, cost)] of ``solve`` for each problem, in order; with ``processes`` > 1 and more
+    than one problem, side by side in that many worker processes (spawned; each with its share
+    of the BLAS threads), their progress lines forwarded to ``progress`` with the run's name."""
+    if processes <= 1 or len(problems) == 1:
+        return [solve(p, progress=progress, **_checkpoint(workdir, n)) for p, n in zip(problems, names)]
+    import multiprocessing
+    import queue as queues
+    from concurrent.futures import ProcessPoolExecutor, wait
+
+    from lcverify.sweep import _threads_per_worker
+
+    ctx = multiprocessing.get_context("spawn")
+    workers = min(processes, len(problems))
+    with ctx.Manager() as manager, _threads_per_worker(workers):
+        lines = manager.Queue()
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            futures = [
+                pool.submit(solve, p, progress=_QueueProgress(lines, n) if progress else None,
+                            **_checkpoint(workdir, n))
+                for p, n in zip(problems, names)
+            ]
+            pending = set(futures)
+            while pending:
+                _, pending = wait(pending, timeout=1.0)
+                while progress:
+                    try:
+                        progress(lines.get_nowait())
+                    except queues.Empty:
+                        break
+            return [f.result() for f in futures]
+
+
 def extrapolate_decay_time(eps, tau, orders=RATE_ERROR_ORDERS) -> float:
     r"""tau at eps -> 0 from a cahn ladder: Richardson extrapolation of the decay rate k = 1/tau.
 
@@ -125,6 +189,19 @@ def extrapolate_decay_time(eps, tau, orders=RATE_ERROR_ORDERS) -> float:
 #: the energy law of Cahn-Hilliard-Navier-Stokes (E = F_m + F_kin)
 LAW = "d(F_m + F_kin)/dt = -gamma int |grad mu|^2 - int 2 eta D:D"
 EXTRAPOLATED_CHECK = "decay time extrapolated to cahn -> 0 against theory"
+
+
+def worst_verdicts(per_shape, shapes) -> list:
+    """Check by check, the verdict with the largest value over the shapes' runs (the label of
+    its run added to the detail where there are several)."""
+    if len(per_shape) == 1:
+        return per_shape[0]
+    out = []
+    for verdicts in zip(*per_shape):
+        k = int(np.argmax([v.value for v in verdicts]))
+        v = verdicts[k]
+        out.append(dataclasses.replace(v, detail=f"{shapes[k][0]} drop (worst of {len(verdicts)}): {v.detail}"))
+    return out
 
 
 class Retraction(Scene):
@@ -156,7 +233,7 @@ class Retraction(Scene):
         "domain_half": Setting(4.0, "half edge of the box, in R", low=2.0, high=10.0),
         "cells_per_eps": Setting(2.0, "fine-mesh cells per eps", low=0.5, high=8.0),
         "rtol": Setting(
-            1e-3,
+            RTOL,
             "tolerance of the adaptive time step's local error (RetractionProblem.rtol)",
             low=1e-6,
             high=1e-1,
@@ -177,11 +254,21 @@ class Retraction(Scene):
     }
 
     def fitted_decay_time(self, obs, tau) -> float:
-        """The decay time of the mode amplitude delta(D) (:func:`lcverify.theory.shape_amplitude`),
+        """The decay time of the mode amplitude |delta(D)| (:func:`lcverify.theory.shape_amplitude`),
         fitted over FIT_WINDOW (in units of the theory's ``tau``): linear theory's delta decays as
-        exp(-t/tau) exactly, D = 3 delta/(4 + delta) (axisymmetric) only as delta -> 0."""
-        delta = theory.shape_amplitude(np.asarray(obs["D"], dtype=float), self.geometry)
+        exp(-t/tau) exactly, D = 3 delta/(4 + delta) (axisymmetric) only as delta -> 0; delta < 0
+        for an oblate drop."""
+        delta = np.abs(theory.shape_amplitude(np.asarray(obs["D"], dtype=float), self.geometry))
         return fit_decay_time(obs["t"], delta, FIT_WINDOW[0] * tau, FIT_WINDOW[1] * tau)
+
+    @staticmethod
+    def shape_tables(run) -> list:
+        """[(label, observables)]: the prolate run, and the oblate one where the run has it
+        (``tables["oblate"]``, written with ``shapes`` = "prolate+oblate")."""
+        out = [("prolate" if run.parameters.get("baseline") != "paper" else "N/N", run.observables)]
+        if "oblate" in run.tables:
+            out.append(("oblate", run.tables["oblate"]))
+        return out
 
     def theory_time(self, ratio):
         fn = (
@@ -191,6 +278,12 @@ class Retraction(Scene):
         )
         return fn(ratio)
 
+    def shape_signs(self, settings) -> tuple:
+        """The signs of D0 that each rung runs: (1,) or, with ``shapes`` "prolate+oblate", (1, -1)."""
+        if settings.get("baseline") == "paper":
+            return (1.0,)
+        return SHAPES[settings.get("shapes", "prolate")]
+
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
         solve = load(settings["solver"])
@@ -198,53 +291,55 @@ class Retraction(Scene):
         tau = self.theory_time(settings["viscosity_ratio"])
         finest = settings["cahn"] / 2**level
         ladder = [finest * 2**k for k in range(settings["rungs"] - 1, -1, -1)]  # coarse to fine
-        t_end = 2.2 * tau
-        outputs = ()  # every accepted step is an output time
+        signs = self.shape_signs(settings)
         cost, rows = Cost(), []
         with Timer(cost):
             for cahn in ladder:
-                prob = RetractionProblem(
-                    self.geometry,
-                    settings["D0"],
-                    settings["viscosity_ratio"],
-                    cahn,
-                    settings["mobility_factor"] * mobility(cahn),
-                    settings["reynolds"],
-                    t_end,
-                    outputs,
-                    settings["domain_half"],
-                    settings["cells_per_eps"],
-                    rtol=settings["rtol"],
-                )
-                name = "retraction" if len(ladder) == 1 else f"retraction-cahn{cahn:g}"
-                table, c = solve(prob, progress=progress, **_checkpoint(workdir, name))
-                cost.dofs += c["dofs"]
-                cost.steps += c["steps"]
-                cost.newton_iterations += c["newton_iterations"]
-                cost.linear_solver = c.get("linear_solver", "")
-                fitted = self.fitted_decay_time(table, tau)
+                problems = [self._problem(settings, sign * settings["D0"], cahn, tau) for sign in signs]
+                stem = "retraction" if len(ladder) == 1 else f"retraction-cahn{cahn:g}"
+                names = [stem + ("" if sign > 0 else "-oblate") for sign in signs]
+                start = time.perf_counter()
+                results = solve_all(solve, problems, names, progress, workdir, settings.get("processes", 1))
+                elapsed = time.perf_counter() - start
+                costs = [c for _, c in results]
+                for c in costs:
+                    cost.dofs += c["dofs"]
+                    cost.steps += c["steps"]
+                    cost.newton_iterations += c["newton_iterations"]
+                    cost.linear_solver = c.get("linear_solver", "")
+                fits = [self.fitted_decay_time(table, tau) for table, _ in results]
+                fitted = pair_decay_time(fits)
+                together = len(results) > 1 and settings.get("processes", 1) > 1
+                walls = [c["wall_seconds"] for c in costs]  # each includes time before a resume
                 rows.append(
                     {
                         "case": f"cahn {cahn:g}",
                         "eps": cahn,
                         "h": cahn / settings["cells_per_eps"],
-                        "dofs": c["dofs"],
-                        "steps": c["steps"],
-                        "newton_iterations": c["newton_iterations"],
-                        "factorizations": c["factorizations"],
-                        "rejected_steps": c["rejected_steps"],
-                        "resumed": bool(c.get("resumed", False)),
-                        "wall_seconds": c["wall_seconds"],  # includes time before a resume
+                        "dofs": costs[0]["dofs"],
+                        "steps": sum(c["steps"] for c in costs),
+                        "newton_iterations": sum(c["newton_iterations"] for c in costs),
+                        "factorizations": sum(c["factorizations"] for c in costs),
+                        "rejected_steps": sum(c["rejected_steps"] for c in costs),
+                        "resumed": any(bool(c.get("resumed", False)) for c in costs),
+                        "wall_seconds": max(elapsed, max(walls) if together else sum(walls)),
                         "tau": fitted,
                         "error": fitted / tau - 1.0,
+                        **(
+                            {"tau_prolate": fits[0], "tau_oblate": fits[1]}
+                            if len(fits) == 2
+                            else {}
+                        ),
                     }
                 )
         # a resumed run keeps the wall seconds spent before the checkpoint
         cost.wall_seconds = max(cost.wall_seconds, sum(r["wall_seconds"] for r in rows))
-        delta0 = theory.shape_amplitude(settings["D0"], self.geometry)
-        table["D_theory"] = theory.deformation_of_amplitude(delta0 * np.exp(-table["t"] / tau), self.geometry)
-        last = rows[-1]
         tables = {}
+        shapes = [self._with_theory(table, D0=p.D0, tau=tau) for (table, _), p in zip(results, problems)]
+        table = shapes[0]
+        if len(shapes) > 1:
+            tables["oblate"] = shapes[1]
+        last = rows[-1]
         if len(rows) > 1:
             ladder_table = pd.DataFrame(rows)
             ladder_table["tau_theory"] = tau
@@ -265,6 +360,28 @@ class Retraction(Scene):
             cost,
             tables=tables,
         )
+
+    def _problem(self, settings, D0, cahn, tau) -> RetractionProblem:
+        return RetractionProblem(
+            self.geometry,
+            D0,
+            settings["viscosity_ratio"],
+            cahn,
+            settings["mobility_factor"] * mobility(cahn),
+            settings["reynolds"],
+            2.2 * tau,  # t_end
+            (),  # every accepted step is an output time
+            settings["domain_half"],
+            settings["cells_per_eps"],
+            rtol=settings["rtol"],
+        )
+
+    def _with_theory(self, table, D0, tau):
+        """The observables with D_theory: the linear mode delta0 exp(-t/tau) as a D."""
+        delta0 = theory.shape_amplitude(D0, self.geometry)
+        table = table.copy()
+        table["D_theory"] = theory.deformation_of_amplitude(delta0 * np.exp(-table["t"] / tau), self.geometry)
+        return table
 
     @staticmethod
     def _extrapolated(ladder, tau):
@@ -322,21 +439,28 @@ class Retraction(Scene):
                 *budget_verdicts(self, obs, FIT_WINDOW[0] * tau, LAW),
             ]
         lo, hi = FIT_WINDOW
-        measured = self.fitted_decay_time(obs, tau)
-        loss = abs(obs.volume.iloc[-1] / obs.volume.iloc[0] - 1.0)
+        shapes = self.shape_tables(run)
+        fits = [self.fitted_decay_time(table, tau) for _, table in shapes]
+        measured = pair_decay_time(fits)
+        how = "fit of ln |delta(D)|" + (
+            f", mean rate of the prolate (tau {fits[0]:.5g}) and oblate (tau {fits[1]:.5g}) drops"
+            if len(fits) == 2
+            else ""
+        )
+        loss = max(abs(t.volume.iloc[-1] / t.volume.iloc[0] - 1.0) for _, t in shapes)
         out = [
             self.within(
                 "decay time of D against small-deformation theory",
                 measured,
                 tau,
                 RATE_TOL,
-                f"cahn {run.parameters.get('cahn_used', math.nan):g}: fit of ln delta(D) on t in "
+                f"cahn {run.parameters.get('cahn_used', math.nan):g}: {how} on t in "
                 f"[{lo:g}, {hi:g}] tau; relative error {abs(measured / tau - 1):.3%}",
             ),
             self.verdict(
                 "drop volume loss", loss, 0.0, VOLUME_TOL, loss <= VOLUME_TOL, "|V(t_end)/V(0) - 1|"
             ),
-            *budget_verdicts(self, obs, lo * tau, LAW),
+            *worst_verdicts([budget_verdicts(self, t, lo * tau, LAW) for _, t in shapes], shapes),
         ]
         if int(run.parameters.get("rungs", 1)) > len(RATE_ERROR_ORDERS):
             out.append(self._extrapolated_verdict(run, tau))
@@ -372,10 +496,11 @@ class Retraction(Scene):
 
         obs = run.observables
         fig, ax = plt.subplots(figsize=(5.2, 4.0), dpi=110)
-        ax.semilogy(obs.t, obs.D, "o-", ms=3, label="computed")
+        for (label, table), marker in zip(self.shape_tables(run), "os"):
+            ax.semilogy(table.t, table.D.abs(), marker + "-", ms=3, label=f"computed, {label}")
         ax.semilogy(obs.t, obs.D_theory, "k--", label="small-deformation theory")
         ax.set_xlabel("t  [eta_host R / sigma]")
-        ax.set_ylabel("D = (b - a)/(b + a)")
+        ax.set_ylabel("|D| = |b - a|/(b + a)")
         ax.legend()
         ax.grid(True, which="both", alpha=0.3)
         fig.tight_layout()
@@ -434,7 +559,19 @@ class RetractionAxi(Retraction):
     settings = {
         **Retraction.settings,
         "domain_half": Setting(8.0, "half edge of the box, in R", low=2.0, high=20.0),
-        "cahn": Setting(0.02, "eps / R at level 0 (halved per level)", low=0.005, high=0.2),
+        "shapes": Setting(
+            "prolate+oblate",
+            "the drops of each rung: 'prolate' (D0) alone, or 'prolate+oblate' (D0 and -D0; "
+            "judged: their mean rate, which has no O(D0) term)",
+            choices=tuple(SHAPES),
+        ),
+        "processes": Setting(
+            2,
+            "worker processes that run the prolate and the oblate drop side by side (1: one "
+            "after the other, in this process; use 1 under MPI)",
+            low=1,
+            high=2,
+        ),
     }
     #: the report runs the ladder cahn 0.08, 0.04, 0.02 and its extrapolation
     report_settings = {"cahn": 0.02, "rungs": 3}

@@ -176,10 +176,8 @@ def solve_retraction(p: RetractionProblem, progress=None, checkpoint=None, dt0=D
     """(observables table, cost dict), as the reference's; ``checkpoint`` is accepted and not
     used (the fixed step schedule has nothing to resume that a rerun would not redo)."""
     start = time.perf_counter()
-    if not 0 <= p.D0 < 0.5:
-        raise ValueError(f"D0 = {p.D0!r} must be in [0, 0.5)")
     comm = MPI.COMM_WORLD
-    a, b = reference.initial_axes(p)
+    a, b = reference.initial_axes(p)  # refuses |D0| >= 0.5
     skm = reference.drop_mesh(p, a, b, reference.DropOptions()) if comm.rank == 0 else None
     domain = compat.mesh_from(
         comm, skm.p.T if skm is not None else None, skm.t.T if skm is not None else None

@@ -142,7 +142,10 @@ def retraction_terms(p: RetractionProblem) -> Terms:
 
 def initial_axes(p: RetractionProblem) -> tuple[float, float]:
     """(a, b): the semi-axes of the initial drop, b/a = (1 + D0)/(1 - D0), with the area
-    (planar, a b = 1) or the volume (axisymmetric, a^2 b = 1) of the unit drop."""
+    (planar, a b = 1) or the volume (axisymmetric, a^2 b = 1) of the unit drop. D0 < 0: the
+    drop is elongated along x0 (axisymmetric: oblate). Refuses |D0| >= 0.5."""
+    if not -0.5 < p.D0 < 0.5:
+        raise ValueError(f"D0 = {p.D0!r} must be in (-0.5, 0.5) (D0 < 0: elongated along x0, oblate)")
     ratio = (1 + p.D0) / (1 - p.D0)
     a = 1.0 / math.sqrt(ratio) if p.geometry == K.PLANAR else ratio ** (-1.0 / 3.0)
     return a, ratio * a
@@ -201,8 +204,6 @@ def solve_retraction(
     so a checkpoint is only resumed by a run of the same problem with the same discretisation.
     """
     options = options or DropOptions()
-    if not 0 <= p.D0 < 0.5:
-        raise ValueError(f"D0 = {p.D0!r} must be in [0, 0.5)")
     a, b = initial_axes(p)
     checkpoint = fingerprinted(checkpoint, repr(p) + repr(options))
     mesh = drop_mesh(p, a, b, options)
