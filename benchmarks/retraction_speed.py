@@ -106,14 +106,16 @@ def measure(geometry: str, overrides=None, options=None, level: int = 0, profile
     opts = DropOptions(**(options or {}))
     settings["solver"] = functools.partial(solve_retraction, options=opts)
     load = os.getloadavg()[0]
-    start, cpu_start = time.perf_counter(), time.process_time()
+    # the breakdown times this process: with the drops in worker processes it would see nothing
+    profile = profile and settings.get("processes", 1) == 1
+    start, cpu_start = time.perf_counter(), _cpu_seconds()
     spent, counts = {}, {}
     if profile:
         with wall_breakdown() as (spent, counts):
             run = scene.run(level, settings)
     else:
         run = scene.run(level, settings)
-    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+    wall, cpu = time.perf_counter() - start, _cpu_seconds() - cpu_start
     verdicts = scene.checks(run)
     rows = ladder_rows(run)
     breakdown = {k: round(v, 2) for k, v in spent.items()}
@@ -135,6 +137,14 @@ def measure(geometry: str, overrides=None, options=None, level: int = 0, profile
     }
 
 
+def _cpu_seconds() -> float:
+    """CPU seconds of this process and of its finished children (the worker processes)."""
+    import resource
+
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
+
+
 def ladder_rows(run) -> list[dict]:
     """The ladder table of a run (one row per rung, then the extrapolation), or its one rung."""
     from lcverify import scenes
@@ -142,8 +152,8 @@ def ladder_rows(run) -> list[dict]:
     if "ladder" in run.tables:
         table = run.tables["ladder"]
         return [{k: _plain(row.get(k)) for k in COLUMNS} for row in table.to_dict("records")]
-    obs, tau = run.observables, run.parameters["tau_theory"]
-    fitted = scenes.get(run.scene).fitted_decay_time(obs, tau)
+    tau = run.parameters["tau_theory"]
+    fitted = scenes.get(run.scene).judged_decay_time(run)
     return [
         {
             "case": f"cahn {run.parameters['cahn_used']:g}",
@@ -183,7 +193,9 @@ def markdown(result: dict) -> str:
         "|" + "---|" * len(COLUMNS),
     ]
     lines += ["| " + " | ".join(cell(r.get(k)) for k in COLUMNS) + " |" for r in result["rows"]]
-    if result["breakdown_seconds"]:
+    if not result["breakdown_seconds"]:
+        lines += ["", "(no breakdown: the drops ran in worker processes; `--set processes=1` for one)"]
+    else:
         total = result["wall_seconds"]
         lines += ["", "| part | seconds | share | calls |", "|---|---|---|---|"]
         for part, sec in sorted(result["breakdown_seconds"].items(), key=lambda kv: -kv[1]):

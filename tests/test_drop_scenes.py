@@ -8,12 +8,14 @@ import pytest
 
 from lcverify import scenes
 from lcverify.convergence import richardson_extrapolate
-from lcverify.scenes.retraction import extrapolate_decay_time, fit_decay_time, mobility
+from lcverify.protocol import RetractionProblem
+from lcverify.scenes.retraction import extrapolate_decay_time, fit_decay_time, mobility, pair_decay_time
 from reference_solver.skfem.drop import (
     axis_crossing,
     band_mesh,
     ellipse_phi,
     graded_coordinates,
+    initial_axes,
     quarter_mesh,
 )
 
@@ -22,6 +24,29 @@ def test_fit_decay_time_recovers_an_exponential():
     t = np.linspace(0, 5, 40)
     assert fit_decay_time(t, 0.05 * np.exp(-t / 2.1875), 0.5, 4.0) == pytest.approx(2.1875, rel=1e-12)
     assert math.isnan(fit_decay_time(t[:2], [0.05, 0.04], 0.0, 1.0))
+
+
+def test_the_pair_of_shapes_cancels_a_rate_term_odd_in_D0():
+    k0, c, D0 = 1 / 2.1875, 0.3, 0.05
+    taus = [1 / (k0 * (1 + c * D0)), 1 / (k0 * (1 - c * D0))]  # k(D0) = k0 (1 + c D0)
+    assert pair_decay_time(taus) == pytest.approx(1 / k0, rel=1e-14)
+    assert pair_decay_time([2.0]) == 2.0
+    assert math.isnan(pair_decay_time([2.0, math.nan])) and math.isnan(pair_decay_time([]))
+
+
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+def test_negative_D0_is_the_drop_elongated_along_x0(geometry):
+    def axes(D0):
+        return initial_axes(RetractionProblem(geometry, D0, 1.0, 0.04, 1e-4, 0.0, 1.0, (), 8.0, 2.0))
+
+    a, b = axes(-0.05)
+    assert (b - a) / (b + a) == pytest.approx(-0.05, rel=1e-12) and a > b
+    size = a * b if geometry == "planar" else a * a * b  # area or volume of the unit drop
+    assert size == pytest.approx(1.0, rel=1e-12)
+    if geometry == "planar":  # the mirror image of D0 = +0.05
+        assert (a, b) == pytest.approx(axes(0.05)[::-1], rel=1e-12)
+    with pytest.raises(ValueError, match="D0"):
+        axes(-0.5)
 
 
 def test_mobility_scales_with_eps_squared():
@@ -153,3 +178,35 @@ def test_a_ladder_that_does_not_extrapolate_fails_the_check():
     run = _stored_ladder_run(scene, [0.05, 0.03, 0.02], 3)  # converging to +1.7 %: not theory
     verdict = scene.checks(run)[-1]
     assert not verdict.passed and "Richardson" in verdict.detail
+
+
+def _exponential_shape(tau_shape, D0, t, leak=0.0):
+    """Observables of an axisymmetric drop whose mode amplitude decays with tau_shape; ``leak``
+    adds an energy the dissipation does not account for."""
+    from lcverify import theory
+
+    delta0 = theory.shape_amplitude(D0, "axisymmetric")
+    D = theory.deformation_of_amplitude(delta0 * np.exp(-t / tau_shape), "axisymmetric")
+    table = pd.DataFrame({"t": t, "D": D, "volume": 4.18879, "D_theory": D})
+    table["E"] = 1.0 + 0.1 * D**2 - leak * t
+    table["dissipation"] = 0.2 * D**2 / tau_shape
+    return table
+
+
+def test_the_pair_is_judged_on_its_mean_rate_and_its_worst_energy_budget():
+    from lcverify.runs import Cost, Run
+
+    scene = scenes.get("newtonian-retraction-axi")
+    tau = scene.theory_time(1.0)
+    t = np.linspace(0, 2.2 * tau, 40)
+    # prolate 4 % slower, oblate 4 % faster in rate: each alone outside 3 %, the mean at theory
+    prolate = _exponential_shape(tau / (1 - 0.04), 0.05, t)
+    oblate = _exponential_shape(tau / (1 + 0.04), -0.05, t, leak=1e-3)
+    params = {**scene.resolve(), "cahn_used": 0.04, "tau_theory": tau}
+    run = Run(scene.name, 0, params, prolate, Cost(), tables={"oblate": oblate})
+    rate, volume, rise, budget = scene.checks(run)
+    assert rate.passed and rate.value == pytest.approx(tau, rel=1e-9) and "oblate" in rate.detail
+    assert volume.passed
+    assert not budget.passed and budget.detail.startswith("oblate drop (worst of 2)")
+    alone = scene.checks(Run(scene.name, 0, params, prolate, Cost()))[0]
+    assert not alone.passed and alone.value == pytest.approx(tau / 0.96, rel=1e-9)

@@ -23,20 +23,22 @@ within 1 %.
 Mobility: gamma = gamma_0 (eps/eps_0)^2 (Magaletti et al. 2013) with eps_0 = 0.02 R and
 gamma_0 = 4e-5 in these units (stress sigma/R), the paper's axisymmetric appendix mobility
 4e-15 m^2/(Pa s), in both geometries (``mobility_factor`` = 0.1 times the planar preset's
-4e-4). The error then falls at about first order in eps: lambda = 1, D0 = 0.05,
-cahn 0.08, 0.04, 0.02, axisymmetric (L = 8) +6.8 %, +3.6 %, +2.0 %, extrapolated +0.34 %;
-planar (L = 10) +1.7 %, +1.5 %, +1.0 %, extrapolated +0.28 %. Hence level 0 is cahn 0.02
-axisymmetric and 0.04 planar. With the planar preset's gamma_0 (``mobility_factor`` = 1) the
-Cahn-Hilliard diffusion, about -4 % at cahn 0.04 and O(eps^2), cancels most of the width term
-there (+0.1 %, in 44 s), but the error then rises again over the ladder
-(docs/retraction_theory.md, "Cost and accuracy"). These errors include the time error of the
-step control (``rtol`` 1e-3), which is negative and grows as eps falls: with rtol 2.5e-4 the
-axisymmetric ladder is +6.8 %, +3.7 %, +2.35 % and its extrapolation +1.18 %; most of what
-is left is a term first order in both D0 and eps (docs/retraction_theory.md, "The time-step
-tolerance and the finite D0 at the fine rungs").
-Cost at the default level on this 2-core machine (band mesh, Jacobian reuse): about 200 s wall
-(axisymmetric, 111 k DOFs), 45 s (planar, 45 k DOFs); the three-rung ladders about 5 and 4
-minutes.
+4e-4). With the planar preset's gamma_0 (``mobility_factor`` = 1) the Cahn-Hilliard
+diffusion, about -4 % at cahn 0.04 and O(eps^2), cancels most of the width term there, and
+the error rises again over the ladder (docs/retraction_theory.md, "Cost and accuracy").
+
+Prolate and oblate (axisymmetric): a prolate drop (D0 > 0) and an oblate one (-D0) are not
+mirror images, and the rate has a term first order in D0 whose size depends on eps (at
+D0 = 0.05: +2.2 %, +1.25 %, +1.1 % of tau at cahn 0.08, 0.04, 0.02). With ``shapes``
+"prolate+oblate" (the default) each rung runs both, side by side in ``processes`` worker
+processes, and judges the mean rate (:func:`pair_decay_time`), in which that term cancels. The
+pair's error then falls at first order in eps: lambda = 1, |D0| = 0.05, rtol 2.5e-4, cahn 0.08,
+0.04, 0.02: +4.62 %, +2.41 %, +1.23 %, extrapolated -0.01 % (299 s). The planar drop needs no
+pair (-D0 is the mirror image of D0): +1.7 %, +1.5 %, +1.16 %, extrapolated +0.69 %. Level 0
+is cahn 0.04 in both geometries (axisymmetric: the pair, about 60 s wall on two cores).
+The step control's tolerance ``rtol`` is 2.5e-4: at 1e-3 its time error in tau grew as eps
+fell (-0.35 % at cahn 0.02, -0.83 % at 0.01) (docs/retraction_theory.md, "Prolate and
+oblate").
 """
 
 from __future__ import annotations
@@ -200,7 +202,8 @@ def worst_verdicts(per_shape, shapes) -> list:
     for verdicts in zip(*per_shape):
         k = int(np.argmax([v.value for v in verdicts]))
         v = verdicts[k]
-        out.append(dataclasses.replace(v, detail=f"{shapes[k][0]} drop (worst of {len(verdicts)}): {v.detail}"))
+        label = f"{shapes[k][0]} drop (worst of {len(verdicts)})"
+        out.append(dataclasses.replace(v, detail=f"{label}: {v.detail}"))
     return out
 
 
@@ -260,6 +263,12 @@ class Retraction(Scene):
         for an oblate drop."""
         delta = np.abs(theory.shape_amplitude(np.asarray(obs["D"], dtype=float), self.geometry))
         return fit_decay_time(obs["t"], delta, FIT_WINDOW[0] * tau, FIT_WINDOW[1] * tau)
+
+    def judged_decay_time(self, run) -> float:
+        """The decay time the rate check judges: the mean rate of the run's shapes
+        (:func:`pair_decay_time` over :meth:`shape_tables`)."""
+        tau = run.parameters["tau_theory"]
+        return pair_decay_time([self.fitted_decay_time(t, tau) for _, t in self.shape_tables(run)])
 
     @staticmethod
     def shape_tables(run) -> list:
@@ -441,7 +450,7 @@ class Retraction(Scene):
         lo, hi = FIT_WINDOW
         shapes = self.shape_tables(run)
         fits = [self.fitted_decay_time(table, tau) for _, table in shapes]
-        measured = pair_decay_time(fits)
+        measured = self.judged_decay_time(run)
         how = "fit of ln |delta(D)|" + (
             f", mean rate of the prolate (tau {fits[0]:.5g}) and oblate (tau {fits[1]:.5g}) drops"
             if len(fits) == 2
@@ -555,7 +564,8 @@ class RetractionAxi(Retraction):
     # Walls at L slow the decay: at cahn 0.04 the error was +3.3 % with L = 4 and +1.0 % with L = 8
     # (uniform fine square); with the band mesh +0.68 % (L = 8) and +0.44 % (L = 12) (the planar
     # preset's gamma_0, fit of ln D).
-    # The error is +3.6 % at cahn 0.04 (mobility_factor 0.1), +2.0 % at 0.02: level 0 is 0.02.
+    # The prolate drop alone: +3.7 % at cahn 0.04, +2.35 % at 0.02 (mobility_factor 0.1, rtol
+    # 2.5e-4); with the oblate one (shapes "prolate+oblate") +2.41 % and +1.23 %: level 0 is 0.04.
     settings = {
         **Retraction.settings,
         "domain_half": Setting(8.0, "half edge of the box, in R", low=2.0, high=20.0),
@@ -600,6 +610,8 @@ class _Baseline:
                 1.0, "gamma = mobility_factor * gamma_0 (eps/eps_0)^2 (1: the planar preset's gamma_0)",
                 low=0.01, high=100.0,
             ),
+            # the baseline judges no rate: the step tolerance its stored runs were made with
+            "rtol": Setting(1e-3, "tolerance of the adaptive time step's local error", low=1e-6, high=1e-1),
         }
 
 
