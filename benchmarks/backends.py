@@ -66,11 +66,14 @@ if rank == 0:
 SCENE = """
 from lcverify import scenes
 s = scenes.get("{scene}")
-run = s.run(0, s.resolve({{"{knob}": sys.argv[1], "solver": "reference_solver.{solver}"}}))
+over = {{"{knob}": sys.argv[1], "solver": "reference_solver.{solver}"}}
+if "processes" in s.settings:  # the axisymmetric drops one after the other: MPI ranks spawn nothing
+    over["processes"] = "1"
+run = s.run(0, s.resolve(over))
 passed = sum(v.passed for v in s.checks(run))
-if "tau_theory" in run.parameters:  # a retraction: the error of tau
+if "tau_theory" in run.parameters:  # a retraction: the error of tau (the pair's, axisymmetric)
     tau = run.parameters["tau_theory"]
-    headline = f"tau_error={{s.fitted_decay_time(run.observables, tau) / tau - 1:.5f}}"
+    headline = f"tau_error={{s.judged_decay_time(run) / tau - 1:.5f}}"
 else:  # a defect pair: the annihilation time on the finest mesh
     ladder = run.tables["ladder"]
     headline = f"t_annihilation={{ladder[ladder.ladder == 'mesh'].annihilation_time.iloc[-1]:.6f}}"

@@ -15,8 +15,8 @@ the reference solver's :class:`~reference_solver.skfem.drop.DropOptions` changed
 
 Usage::
 
-    python benchmarks/retraction_speed.py axi                                # defaults: cahn 0.02
-    python benchmarks/retraction_speed.py axi --set rungs=3                  # 0.08, 0.04, 0.02
+    python benchmarks/retraction_speed.py axi                                # defaults: cahn 0.04, the pair
+    python benchmarks/retraction_speed.py axi --set cahn=0.02 --set rungs=3   # 0.08, 0.04, 0.02
     python benchmarks/retraction_speed.py axi --option mesh=tensor           # the former mesh
 
 Timings are those of this machine at the time (other processes included: the load average is

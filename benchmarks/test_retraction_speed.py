@@ -2,8 +2,9 @@
 
 Targets (reported in ``extra_info``, timings never asserted):
 
-* tau within 3 % of Rallison's in at most 60 s wall: one run at the scene's defaults (cahn 0.02,
-  gamma_0 = 4e-5, L = 8), and one at cahn 0.04 with the planar preset's gamma_0
+* tau within 3 % of Rallison's in at most 60 s wall: one run at the scene's defaults (cahn 0.04,
+  gamma_0 = 4e-5, L = 8, the prolate and the oblate drop side by side, judged on their mean
+  rate), and one of the prolate drop alone at cahn 0.04 with the planar preset's gamma_0
   (``mobility_factor`` 1), where the Cahn-Hilliard diffusion cancels most of the width error
   (docs/retraction_theory.md);
 * the three-rung ladder cahn 0.08, 0.04, 0.02 (the report's settings): the Richardson
@@ -21,12 +22,12 @@ from retraction_speed import measure  # benchmarks/ is on sys.path (pytest prepe
 CASES = {
     "single-rung": ({}, 60.0, "decay time of D against small-deformation theory"),
     "single-rung-cahn0.04-planar-mobility": (
-        {"cahn": "0.04", "mobility_factor": "1"},
+        {"cahn": "0.04", "mobility_factor": "1", "shapes": "prolate"},
         60.0,
         "decay time of D against small-deformation theory",
     ),
     "richardson-3-rungs": (
-        {"rungs": "3"},
+        {"cahn": "0.02", "rungs": "3"},
         600.0,
         "decay time extrapolated to cahn -> 0 against theory",
     ),
