@@ -191,21 +191,32 @@ def align_observables(dirs, runs, t_from: float | None = None) -> Aligned:
     """The observables on the union of output times in the runs' common time range (from
     ``t_from`` on, when given: e.g. past an initial layer that runs with different time steps
     resolve at different times)."""
-    obs = [r.observables for r in runs]
+    return align_series("observables", dirs, [r.observables for r in runs], "observables.csv", t_from)
+
+
+def is_series(table: pd.DataFrame) -> bool:
+    """A table of values over time (a numeric, increasing column 't'), aligned by time, not by row:
+    e.g. the second drop of a retraction (``tables/oblate.csv``)."""
+    return "t" in table.columns and pd.api.types.is_numeric_dtype(table.t) and table.t.is_monotonic_increasing
+
+
+def align_series(name, dirs, obs, filename, t_from=None) -> Aligned:
+    """Frames with a time column 't', linearly interpolated onto the union of their times in
+    the common range (from ``t_from`` on, when given)."""
     columns = [c for c in obs[0].columns if c != "t"]
-    _require(dirs, obs, columns, "observables.csv")
+    _require(dirs, obs, columns, filename)
     lo, hi = max(o.t.iloc[0] for o in obs), min(o.t.iloc[-1] for o in obs)
     if t_from is not None:
         lo = max(lo, t_from)
     if lo > hi:
         spans = ", ".join(
-            f"{d}/observables.csv [{o.t.iloc[0]:g}, {o.t.iloc[-1]:g}]" for d, o in zip(dirs, obs)
+            f"{d}/{filename} [{o.t.iloc[0]:g}, {o.t.iloc[-1]:g}]" for d, o in zip(dirs, obs)
         )
         raise ResultsError(f"column 't': the time ranges do not overlap: {spans}")
     t = np.unique(np.concatenate([o.t.to_numpy(float) for o in obs]))
     t = t[(t >= lo) & (t <= hi)]
     values = {c: [np.interp(t, o.t.to_numpy(float), o[c].to_numpy(float)) for o in obs] for c in columns}
-    return Aligned("observables", t, [f"t = {v:.4g}" for v in t], values, obs)
+    return Aligned(name, t, [f"t = {v:.4g}" for v in t], values, obs)
 
 
 def _keys(scene, name: str, table: pd.DataFrame) -> list[str]:
@@ -227,14 +238,14 @@ def _keyed(table: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     return out
 
 
+def _table(d, run, name, first) -> pd.DataFrame:
+    if name not in run.tables:
+        raise refuse(Path(d) / "tables" / f"{name}.csv", "whole file", f"missing table ({first} has it)")
+    return run.tables[name]
+
+
 def align_table(scene, name: str, dirs, runs) -> Aligned:
-    tables = []
-    for d, r in zip(dirs, runs):
-        if name not in r.tables:
-            raise refuse(
-                Path(d) / "tables" / f"{name}.csv", "whole file", f"missing table ({dirs[0]} has it)"
-            )
-        tables.append(r.tables[name])
+    tables = [_table(d, r, name, dirs[0]) for d, r in zip(dirs, runs)]
     keys = _keys(scene, name, tables[0])
     numeric = [c for c in tables[0].columns if pd.api.types.is_numeric_dtype(tables[0][c])]
     columns = [c for c in numeric if c not in keys and c not in COST_COLUMNS and tables[0][c].dtype != bool]
@@ -310,7 +321,12 @@ def compare(dirs: list[str], tolerances=(), t_from: float | None = None) -> Comp
     scene, runs = load(dirs)
     bands = bands_for(scene, tolerances)
     aligned = [align_observables(dirs, runs, t_from)]
-    aligned += [align_table(scene, name, dirs, runs) for name in sorted(runs[0].tables)]
+    for name in sorted(runs[0].tables):
+        if is_series(runs[0].tables[name]):
+            frames = [_table(d, r, name, dirs[0]) for d, r in zip(dirs, runs)]
+            aligned.append(align_series(name, dirs, frames, f"tables/{name}.csv", t_from))
+        else:
+            aligned.append(align_table(scene, name, dirs, runs))
     diffs = [d for a in aligned for d in differences(a, dirs, bands)]
     if not diffs:
         raise ResultsError(f"{dirs[0]}: nothing to compare (no observables besides 't', no tables)")

@@ -152,3 +152,23 @@ def test_from_time_leaves_out_an_initial_layer_and_says_so(tmp_path):
         cmp.compare([str(a), str(b)], t_from=float("nan"))
     with pytest.raises(ResultsError, match="do not overlap"):
         cmp.compare([str(a), str(b)], t_from=5.0)
+
+
+def test_a_time_series_table_is_aligned_by_time_not_by_row(tmp_path):
+    """The oblate drop of an axisymmetric retraction (tables/oblate.csv): two runs with different
+    steps agree on a function linear in t; aligned by row they would not."""
+    line = lambda t: -0.05 + 0.01 * t  # noqa: E731
+    ta, tb = np.linspace(0.0, 4.0, 9), np.linspace(0.0, 4.0, 13)
+    dirs = []
+    for name, t in (("a", ta), ("b", tb)):
+        obs = pd.DataFrame({"t": t, "D": -line(t), "volume": np.pi})
+        oblate = pd.DataFrame({"t": t, "D": line(t), "volume": np.pi})
+        params = {"tau_theory": 2.1875}
+        run = Run("newtonian-retraction-axi", 0, params, obs, Cost(dofs=10), tables={"oblate": oblate})
+        dirs.append(str(run.write(tmp_path / name)))
+    c = cmp.compare(dirs)
+    series = [a for a in c.aligned if a.table == "oblate"]
+    assert series and len(series[0].x) == np.unique(np.concatenate([ta, tb])).size
+    assert all(d.within and d.max_abs < 1e-15 for d in c.diffs if d.table == "oblate")
+    assert cmp.is_series(pd.DataFrame({"t": [0.0, 1.0]}))
+    assert not cmp.is_series(pd.DataFrame({"t": [1.0, 0.0]}))
