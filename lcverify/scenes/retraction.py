@@ -33,12 +33,12 @@ D0 = 0.05: +2.2 %, +1.25 %, +1.1 % of tau at cahn 0.08, 0.04, 0.02). With ``shap
 "prolate+oblate" (the default) each rung runs both, side by side in ``processes`` worker
 processes, and judges the mean rate (:func:`pair_decay_time`), in which that term cancels. The
 pair's error then falls at first order in eps: lambda = 1, |D0| = 0.05, rtol 2.5e-4, cahn 0.08,
-0.04, 0.02: +4.62 %, +2.41 %, +1.23 %, extrapolated -0.01 % (299 s). The planar drop needs no
-pair (-D0 is the mirror image of D0): +1.7 %, +1.5 %, +1.16 %, extrapolated +0.69 %. Level 0
-is cahn 0.04 in both geometries (axisymmetric: the pair, about 60 s wall on two cores).
-The step control's tolerance ``rtol`` is 2.5e-4: at 1e-3 its time error in tau grew as eps
-fell (-0.35 % at cahn 0.02, -0.83 % at 0.01) (docs/retraction_theory.md, "Prolate and
-oblate").
+0.04, 0.02: +4.62 %, +2.41 %, +1.23 %, extrapolated -0.01 % (299 s); cahn 0.01 (level 2)
++0.83 %. The planar drop needs no pair (-D0 is the mirror image of D0): +1.7 %, +1.5 %,
++1.16 %, extrapolated +0.69 %. Level 0 is cahn 0.04 in both geometries (axisymmetric: the
+pair, about 60 s wall on two cores). The step control's tolerance ``rtol`` is 2.5e-4: at 1e-3
+its time error in tau grew as eps fell (-0.35 % at cahn 0.02, -0.83 % at 0.01)
+(docs/retraction_theory.md, "Prolate and oblate").
 """
 
 from __future__ import annotations
