@@ -193,6 +193,30 @@ LAW = "d(F_m + F_kin)/dt = -gamma int |grad mu|^2 - int 2 eta D:D"
 EXTRAPOLATED_CHECK = "decay time extrapolated to cahn -> 0 against theory"
 
 
+#: the cost columns of a rung that add up over its drops
+SUMMED_COSTS = ("steps", "newton_iterations", "factorizations", "rejected_steps")
+
+
+def _rung_row(cahn, cells_per_eps, costs, fits, tau, wall) -> dict:
+    """One row of the ladder table: a rung's cost summed over its drops, and the decay time of
+    their mean rate (with each drop's own where there are two)."""
+    fitted = pair_decay_time(fits)
+    row = {
+        "case": f"cahn {cahn:g}",
+        "eps": cahn,
+        "h": cahn / cells_per_eps,
+        "dofs": costs[0]["dofs"],  # per drop: the oblate drop's mesh is the prolate one's
+        **{k: sum(c[k] for c in costs) for k in SUMMED_COSTS},
+        "resumed": any(bool(c.get("resumed", False)) for c in costs),
+        "wall_seconds": wall,
+        "tau": fitted,
+        "error": fitted / tau - 1.0,
+    }
+    if len(fits) == 2:
+        row.update(tau_prolate=fits[0], tau_oblate=fits[1])
+    return row
+
+
 def worst_verdicts(per_shape, shapes) -> list:
     """Check by check, the verdict with the largest value over the shapes' runs (the label of
     its run added to the detail where there are several)."""
@@ -316,31 +340,11 @@ class Retraction(Scene):
                     cost.steps += c["steps"]
                     cost.newton_iterations += c["newton_iterations"]
                     cost.linear_solver = c.get("linear_solver", "")
-                fits = [self.fitted_decay_time(table, tau) for table, _ in results]
-                fitted = pair_decay_time(fits)
-                together = len(results) > 1 and settings.get("processes", 1) > 1
                 walls = [c["wall_seconds"] for c in costs]  # each includes time before a resume
-                rows.append(
-                    {
-                        "case": f"cahn {cahn:g}",
-                        "eps": cahn,
-                        "h": cahn / settings["cells_per_eps"],
-                        "dofs": costs[0]["dofs"],
-                        "steps": sum(c["steps"] for c in costs),
-                        "newton_iterations": sum(c["newton_iterations"] for c in costs),
-                        "factorizations": sum(c["factorizations"] for c in costs),
-                        "rejected_steps": sum(c["rejected_steps"] for c in costs),
-                        "resumed": any(bool(c.get("resumed", False)) for c in costs),
-                        "wall_seconds": max(elapsed, max(walls) if together else sum(walls)),
-                        "tau": fitted,
-                        "error": fitted / tau - 1.0,
-                        **(
-                            {"tau_prolate": fits[0], "tau_oblate": fits[1]}
-                            if len(fits) == 2
-                            else {}
-                        ),
-                    }
-                )
+                side_by_side = len(results) > 1 and settings.get("processes", 1) > 1
+                wall = max(elapsed, max(walls) if side_by_side else sum(walls))
+                fits = [self.fitted_decay_time(table, tau) for table, _ in results]
+                rows.append(_rung_row(cahn, settings["cells_per_eps"], costs, fits, tau, wall))
         # a resumed run keeps the wall seconds spent before the checkpoint
         cost.wall_seconds = max(cost.wall_seconds, sum(r["wall_seconds"] for r in rows))
         tables = {}
