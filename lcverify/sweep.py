@@ -167,9 +167,17 @@ def _threads_per_worker(workers: int):
                 os.environ[v] = old
 
 
-def _run_pending(scene, level, pending, workers, out, rows, todo, say):
+@contextmanager
+def worker_pool(workers: int):
+    """A pool of ``workers`` spawned processes (a fresh interpreter each: no forked BLAS or MPI
+    state), each started with its share of the BLAS threads (:func:`_threads_per_worker`)."""
     ctx = multiprocessing.get_context("spawn")
     with _threads_per_worker(workers), ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        yield pool
+
+
+def _run_pending(scene, level, pending, workers, out, rows, todo, say):
+    with worker_pool(workers) as pool:
         futures = {
             pool.submit(run_point, scene.name, level, overrides, str(out), folder): (folder, overrides)
             for folder, overrides in pending

@@ -78,3 +78,20 @@ def test_divergence_carries_the_work_done():
     with pytest.raises(NewtonDivergence) as info:
         newton(residual, jacobian, np.full(N, 1.0), [], max_iter=1, rtol=1e-14, atol=0.0)
     assert info.value.report.iterations == 1 and info.value.report.factorizations == 1
+
+
+def test_the_step_policy_both_steppers_share():
+    """bdf's rejection rules (used by the scikit-fem stepper and the dolfinx adaptive one)."""
+    from reference_solver.skfem import bdf
+
+    assert not bdf.has_estimate(1, 1) and bdf.has_estimate(1, 2)  # the first step has no predictor
+    assert not bdf.has_estimate(2, 2) and bdf.has_estimate(2, 3)
+    assert bdf.retry_after_newton_failure(0.4, 1e-8, 3, 1.0) == pytest.approx(0.1)
+    with pytest.raises(bdf.StepFailure, match=r"step 3 at t = 1: Newton failed and dt fell below 0\.2 \(x\)"):
+        bdf.retry_after_newton_failure(0.4, 0.2, 3, 1.0, " (x)")
+    # est = 8, BDF1: 0.9 * 8^(-1/2), and never below a fifth of the step
+    assert bdf.retry_after_error(1.0, 8.0, 1, 1e-8, 2, 0.5) == pytest.approx(0.9 / 8**0.5)
+    assert bdf.retry_after_error(1.0, 1e6, 2, 1e-8, 2, 0.5) == pytest.approx(0.2)
+    with pytest.raises(bdf.StepFailure, match=r"step 2 at t = 0\.5: error estimate 8 needs dt < 0\.5"):
+        bdf.retry_after_error(1.0, 8.0, 1, 0.5, 2, 0.5)
+    assert bdf.next_step_factor(1.0, 2) == 1.0 and bdf.next_step_factor(1e-12, 2) == 2.0

@@ -84,10 +84,9 @@ def _run_and_store(name: str, level: int | None, stored: str) -> str:
 def _run_in_workers(names, level, out: Path, jobs: int, progress) -> None:
     """Run the scenes in ``jobs`` worker processes, the slowest first (by their stored wall
     time), each with its share of the BLAS threads."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import as_completed
 
-    from lcverify.sweep import _threads_per_worker
+    from lcverify.sweep import worker_pool
 
     def last_wall(name):
         try:
@@ -96,8 +95,7 @@ def _run_in_workers(names, level, out: Path, jobs: int, progress) -> None:
             return float("inf")
 
     ordered = sorted(names, key=last_wall, reverse=True)
-    ctx = multiprocessing.get_context("spawn")
-    with _threads_per_worker(jobs), ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+    with worker_pool(jobs) as pool:
         futures = [pool.submit(_run_and_store, n, level, str(out / "data" / n)) for n in ordered]
         for done in as_completed(futures):
             name = done.result()

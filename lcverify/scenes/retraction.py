@@ -139,15 +139,13 @@ def solve_all(solve, problems, names, progress=None, workdir=None, processes=1):
         return [solve(p, progress=progress, **_checkpoint(workdir, n)) for p, n in zip(problems, names)]
     import multiprocessing
     import queue as queues
-    from concurrent.futures import ProcessPoolExecutor, wait
+    from concurrent.futures import wait
 
-    from lcverify.sweep import _threads_per_worker
+    from lcverify.sweep import worker_pool
 
-    ctx = multiprocessing.get_context("spawn")
-    workers = min(processes, len(problems))
-    with ctx.Manager() as manager, _threads_per_worker(workers):
+    with multiprocessing.get_context("spawn").Manager() as manager:
         lines = manager.Queue()
-        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        with worker_pool(min(processes, len(problems))) as pool:
             futures = [
                 pool.submit(solve, p, progress=_QueueProgress(lines, n) if progress else None,
                             **_checkpoint(workdir, n))
@@ -454,7 +452,7 @@ class Retraction(Scene):
         lo, hi = FIT_WINDOW
         shapes = self.shape_tables(run)
         fits = [self.fitted_decay_time(table, tau) for _, table in shapes]
-        measured = self.judged_decay_time(run)
+        measured = pair_decay_time(fits)  # as judged_decay_time, with the fits kept for the detail
         how = "fit of ln |delta(D)|" + (
             f", mean rate of the prolate (tau {fits[0]:.5g}) and oblate (tau {fits[1]:.5g}) drops"
             if len(fits) == 2

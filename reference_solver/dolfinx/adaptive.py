@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from reference_solver.skfem import bdf
-from reference_solver.skfem.stepper import StepFailure, StepStats
+from reference_solver.skfem.stepper import StepStats
 
 
 def set_bdf_weights(a_consts, dt_const, order: int, omega: float, dt: float) -> None:
@@ -82,25 +82,16 @@ def integrate(
         stats.factorizations += its
         if not converged:
             stats.rejected += 1
-            dt /= 4.0
-            if dt < dt_min:
-                raise StepFailure(
-                    f"step {stats.accepted + 1} at t = {t:.6g}: Newton failed and dt fell below {dt_min:g}"
-                )
+            dt = bdf.retry_after_newton_failure(dt, dt_min, stats.accepted + 1, t)
             continue
         x = U.x.array
-        if len(past) >= order + 1 or (order == 1 and len(past) >= 2):
+        if bdf.has_estimate(order, len(past)):
             est = _estimate(comm, x, bdf.predictor(order, times, past, t + dt), error_dofs, rtol, atol, order)
         else:
             est = 0.5  # the very first step has no predictor: accept, keep the step
         if est > 1.0:
             stats.rejected += 1
-            dt *= bdf.retry_factor(est, order)
-            if dt < dt_min:
-                raise StepFailure(
-                    f"step {stats.accepted + 1} at t = {t:.6g}: error estimate {est:.3g} "
-                    f"needs dt < {dt_min:g}"
-                )
+            dt = bdf.retry_after_error(dt, est, order, dt_min, stats.accepted + 1, t)
             continue
         t += dt
         stats.accepted += 1

@@ -56,3 +56,30 @@ def next_step_factor(est: float, order: int) -> float:
     Jacobian that depends on it)."""
     factor = min(2.0, max(0.2, 0.9 * max(est, 1e-10) ** (-1.0 / (order + 1))))
     return 1.0 if 0.8 < factor < 1.5 else factor
+
+
+class StepFailure(RuntimeError):
+    """The run cannot continue: names the step, the time and the reason."""
+
+
+def has_estimate(order: int, n_past: int) -> bool:
+    """Whether a step of this order, with ``n_past`` stored states, has a predictor to estimate
+    its error against (the very first step has none: it is accepted and its step kept)."""
+    return n_past >= order + 1 or (order == 1 and n_past >= 2)
+
+
+def retry_after_newton_failure(dt: float, dt_min: float, step: int, t: float, why: str = "") -> float:
+    """The step to retry with after Newton failed: dt/4, or StepFailure below ``dt_min``."""
+    dt /= 4.0
+    if dt < dt_min:
+        raise StepFailure(f"step {step} at t = {t:.6g}: Newton failed and dt fell below {dt_min:g}{why}")
+    return dt
+
+
+def retry_after_error(dt: float, est: float, order: int, dt_min: float, step: int, t: float) -> float:
+    """The step to retry with after the error estimate rejected it (est > 1): dt times
+    :func:`retry_factor`, or StepFailure below ``dt_min``."""
+    dt *= retry_factor(est, order)
+    if dt < dt_min:
+        raise StepFailure(f"step {step} at t = {t:.6g}: error estimate {est:.3g} needs dt < {dt_min:g}")
+    return dt

@@ -20,11 +20,8 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from reference_solver.skfem import bdf, linalg
+from reference_solver.skfem.bdf import StepFailure
 from reference_solver.skfem.newton import JacobianReuse, NewtonDivergence, newton
-
-
-class StepFailure(RuntimeError):
-    """The run cannot continue: names the step, the time and the reason."""
 
 
 @dataclass
@@ -173,15 +170,13 @@ def integrate(
         except NewtonDivergence as exc:
             _count(stats, exc.report)
             stats.rejected += 1
-            dt /= 4.0
-            if dt < dt_min:
-                stats.wall_seconds = wall_before + time.perf_counter() - start
-                raise StepFailure(
-                    f"step {stats.accepted + 1} at t = {t:.6g}: Newton failed and "
-                    f"dt fell below {dt_min:g} ({exc})"
-                ) from exc
+            stats.wall_seconds = wall_before + time.perf_counter() - start  # kept if it raises
+            try:
+                dt = bdf.retry_after_newton_failure(dt, dt_min, stats.accepted + 1, t, f" ({exc})")
+            except StepFailure as failure:
+                raise failure from exc
             continue
-        if len(past) >= order + 1 or (order == 1 and len(past) >= 2):
+        if bdf.has_estimate(order, len(past)):
             pred = bdf.predictor(order, times, past, t + dt)
             diff = (x - pred)[error_slice]
             scale = atol + rtol * np.abs(x[error_slice])
@@ -190,13 +185,8 @@ def integrate(
             est = 0.5  # the very first step has no predictor: accept, keep the step
         if est > 1.0:
             stats.rejected += 1
-            dt *= bdf.retry_factor(est, order)
-            if dt < dt_min:
-                stats.wall_seconds = wall_before + time.perf_counter() - start
-                raise StepFailure(
-                    f"step {stats.accepted + 1} at t = {t:.6g}: error estimate "
-                    f"{est:.3g} needs dt < {dt_min:g}"
-                )
+            stats.wall_seconds = wall_before + time.perf_counter() - start  # kept if it raises
+            dt = bdf.retry_after_error(dt, est, order, dt_min, stats.accepted + 1, t)
             continue
         t += dt
         times, past = [t] + times[:2], [x] + past[:2]
