@@ -1,4 +1,4 @@
-"""Command line: ``lcverify list | run | check | compare | sweep | report``.
+"""Command line: ``lcverify list | run | check | compare | sweep | report | mutants``.
 
 ``run`` writes DIR/observables.csv and DIR/run.json; ``check`` prints one verdict per check
 (``--json``: one JSON object per line) and exits 0 only when every check passed; ``compare``
@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from lcverify import scenes
 from lcverify.errors import SettingError
@@ -94,12 +95,13 @@ def cmd_check(args) -> int:
                 json.dumps(
                     {
                         k: v.as_dict()[k]
-                        for k in ("scene", "check", "value", "reference", "tolerance", "passed")
+                        for k in ("scene", "check", "value", "reference", "tolerance", "passed", "sanity")
                     }
                 )
             )
         else:
             mark = "PASS" if v.passed else ("FAIL (known)" if v.check in scene.known_failures else "FAIL")
+            mark += " (sanity)" if v.sanity else ""
             print(
                 f"{mark}  {v.check}: value {v.value:.6g}, reference {v.reference:.6g}, "
                 f"tolerance {v.tolerance:.3g}  [{v.detail}]"
@@ -165,6 +167,48 @@ def cmd_report(args) -> int:
         args.out, names, level=args.level, progress=_progress(args.quiet), reuse=args.reuse, jobs=args.jobs
     )
     print(f"wrote {summary}")
+    return 0
+
+
+def cmd_mutants(args) -> int:
+    import time
+
+    from lcverify import mutants
+    from lcverify.mutants import matrix as mx
+    from lcverify.mutants.report import write_page
+
+    if args.list:
+        for m in mutants.select(args.mutants):
+            print(f"{m.name:40s} {m.group:15s} {', '.join(m.all_scenes() if args.full else m.scenes)}")
+        return 0
+    start = time.perf_counter()
+    data = Path(args.out) / "data" / "mutants"
+    result = mx.run(
+        data,
+        args.mutants,
+        args.scenes,
+        args.full,
+        args.jobs,
+        args.level,
+        args.resume,
+        say=_progress(args.quiet),
+    )
+    command = (
+        "lcverify mutants"
+        + "".join(
+            f" {flag} {value}"
+            for flag, value in (("--mutants", args.mutants), ("--scenes", args.scenes))
+            if value
+        )
+        + (" --full" if args.full else "")
+        + f" --jobs {args.jobs}"
+    )
+    page = write_page(result, Path(args.out), command, time.perf_counter() - start)
+    table = mx.counts(mx.mutant_table(result))
+    from lcverify.report import markdown_table
+
+    print(markdown_table(table))
+    print(f"wrote {page}", file=sys.stderr)
     return 0
 
 
@@ -239,6 +283,30 @@ def build_parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--jobs", type=int, default=1, help="run the scenes in this many worker processes")
     r.set_defaults(func=cmd_report)
+    mu = sub.add_parser("mutants", help="run the planted errors through their scenes: the kill matrix")
+    mu.add_argument(
+        "--mutants",
+        default=None,
+        metavar="PATTERN",
+        help="mutants matching these fnmatch patterns (comma list)",
+    )
+    mu.add_argument(
+        "--scenes", default=None, metavar="PATTERN", help="only the cells of scenes matching these patterns"
+    )
+    mu.add_argument("--full", action="store_true", help="each mutant through its further scenes too (longer)")
+    mu.add_argument("--jobs", type=int, default=2, help="cells run side by side (default 2)")
+    mu.add_argument("--level", type=int, default=None, help="scene level (default: each scene's own)")
+    mu.add_argument(
+        "--out", default="reports", help="mutants.md, figures/ and data/mutants/ go here (default reports)"
+    )
+    mu.add_argument(
+        "--resume", action="store_true", help="keep the cells already stored under OUT/data/mutants/jobs"
+    )
+    mu.add_argument(
+        "--list", action="store_true", help="list the chosen mutants and their scenes, run nothing"
+    )
+    mu.add_argument("--quiet", action="store_true")
+    mu.set_defaults(func=cmd_mutants)
     return p
 
 

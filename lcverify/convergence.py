@@ -163,6 +163,23 @@ def _expected_for(expected, field, norm, case=None) -> float:
     return float(expected)
 
 
+def with_expected(df: pd.DataFrame, expected) -> tuple[pd.DataFrame, list[str]]:
+    """``df`` with its ``expected`` column set from ``expected`` (a scene's own table, see
+    :func:`convergence_table`), and one note per group whose stated order differed: a results
+    directory cannot set the order it is judged against."""
+    out = df.copy()
+    own = [_expected_for(expected, r.field, r.norm, r.case) for r in out.itertuples()]
+    notes = []
+    if "expected" in out.columns:
+        for key, group in out.assign(_own=own).groupby(GROUP_KEYS, sort=False, dropna=False):
+            stated, mine = float(group["expected"].iloc[0]), float(group["_own"].iloc[0])
+            if not (math.isnan(stated) and math.isnan(mine)) and stated != mine:
+                name = " ".join(map(str, key))
+                notes.append(f"{name}: stated expected order {stated:g}, judged against {mine:g}")
+    out["expected"] = own
+    return out, notes
+
+
 def _ladder(group: pd.DataFrame, key) -> np.ndarray:
     """The ladder variable of a group: h if present and distinct on every rung, otherwise dt."""
     for col in ("h", "dt"):

@@ -170,10 +170,19 @@ def _threads_per_worker(workers: int):
 @contextmanager
 def worker_pool(workers: int):
     """A pool of ``workers`` spawned processes (a fresh interpreter each: no forked BLAS or MPI
-    state), each started with its share of the BLAS threads (:func:`_threads_per_worker`)."""
+    state), each started with its share of the BLAS threads (:func:`_threads_per_worker`) and
+    with the planted error of ``LCVERIFY_MUTANT``, if one is set (:mod:`lcverify.mutants`)."""
     ctx = multiprocessing.get_context("spawn")
-    with _threads_per_worker(workers), ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+    with _threads_per_worker(workers), ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=_start_worker
+    ) as pool:
         yield pool
+
+
+def _start_worker():
+    from lcverify.mutants import apply_from_environment
+
+    apply_from_environment()
 
 
 def _run_pending(scene, level, pending, workers, out, rows, todo, say):

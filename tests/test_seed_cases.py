@@ -32,7 +32,7 @@ def test_all_eight_cases_are_registered_with_their_checks():
         scene = scenes.get(f"seed-case-{n}")
         names = scene.check_names(scene.resolve())
         assert any(name.startswith("Fig. 3") for name in names)
-        assert ("Fig. 9" in " ".join(names)) == (n != 7)
+        assert "Fig. 9: early retraction (t <= 2)" in " ".join(names)
         assert scene.problem_kind == "nematic_drop"
 
 
@@ -211,7 +211,7 @@ def test_checks_can_pass_and_fail():
     # the same curve judged as a "faster" case fails the speed and the direction checks
     fast = scenes.get("seed-case-4")
     verdicts = {v.check: v.passed for v in fast.checks(run)}
-    assert not verdicts["Fig. 9: D(t) faster than the N/N baseline"]
+    assert not verdicts["Fig. 9: early retraction (t <= 2) faster than the N/N baseline"]
     assert not verdicts["Fig. 3: steady drop elongated along x"]
     assert not verdicts["Fig. 3: the core is a -0.5 disclination"]  # Case 4's are -1/2
     # a core of the wrong sign fails Case 1's winding check, and only that

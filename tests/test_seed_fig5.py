@@ -93,6 +93,19 @@ def test_proportional_fit():
     assert rms > 0.2
 
 
+@pytest.mark.parametrize("p,passes", [(1.0, True), (0.85, True), (0.7, False), (1.45, False), (0.0, False)])
+def test_the_proportionality_check_judges_the_exponent(p, passes):
+    """The former RMS test passed any l^p with 0.7 <= p <= 1.45 on three points; the exponent does not."""
+    planar = scenes.get("seed-fig5-planar")
+    sign = {1: 1, 2: 1, 3: 1, 4: -1}
+    ladder = (0.01, 0.02, 0.04)
+    run = _points(planar, lambda n: [sign[n] * 2 * v**p for v in ladder], lambda n: [0.3, 0.25, 0.2])
+    verdict = {v.check: v for v in planar.checks(run)}["Fig. 5: |b - a| proportional to l_ec* (Case 2)"]
+    assert verdict.passed is passes
+    assert verdict.value == pytest.approx(p, abs=1e-9)
+    assert f5.power_fit(ladder, [2 * v**p for v in ladder])[1] == pytest.approx(0, abs=1e-9)
+
+
 def _points(scene, elongation, d_s):
     rows = []
     for n in scene.cases:

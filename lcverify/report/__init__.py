@@ -39,7 +39,8 @@ def verdict_table(verdicts, scene=None) -> str:
                 "value": v.value,
                 "reference": v.reference,
                 "tolerance": v.tolerance,
-                "status": scene.status(v) if scene else ("PASS" if v.passed else "**FAIL**"),
+                "status": (scene.status(v) if scene else ("PASS" if v.passed else "**FAIL**"))
+                + (" (sanity)" if getattr(v, "sanity", False) else ""),
                 "detail": v.detail,
             }
             for v in verdicts
@@ -172,7 +173,8 @@ def write_report(
                 {
                     "scene": f"[{name}]({name}.md)",
                     "check": v.check,
-                    "status": scene.status(v) if scene else ("PASS" if v.passed else "**FAIL**"),
+                    "status": (scene.status(v) if scene else ("PASS" if v.passed else "**FAIL**"))
+                + (" (sanity)" if getattr(v, "sanity", False) else ""),
                 }
             )
         plain = "PASS" if all(v.passed for v in verdicts) else "**FAIL**"

@@ -194,7 +194,7 @@ class AnchoringMappings(Scene):
             )
         fe = run.tables["fe_ladder"]
         for (case, field), g in fe.groupby(["case", "field"], sort=False):
-            expected = float(g["expected_order"].iloc[0])
+            expected = 2.0 * {"P1": 1, "P2": 2}[case]  # the scene's own order (quadrature of P_k: 2k)
             p, ok, rule = judge_order(g["h_over_eps"], g["error"], expected, ORDER_TOL, "last2")
             out.append(
                 self.verdict(

@@ -54,6 +54,9 @@ class Verdict:
     tolerance: float
     passed: bool
     detail: str = ""
+    #: a sanity check: it guards against a broken run but no plausible error of the model or the
+    #: discretisation moves it, so it is not counted as discriminating (the scene says why)
+    sanity: bool = False
 
     def as_dict(self) -> dict:
         d = asdict(self)
@@ -61,6 +64,7 @@ class Verdict:
             v = d[k]
             d[k] = None if v is None or (isinstance(v, float) and not math.isfinite(v)) else float(v)
         d["passed"] = bool(d["passed"])
+        d["sanity"] = bool(d["sanity"])
         return d
 
 
@@ -78,6 +82,9 @@ class Scene:
     #: still fail (``lcverify check`` exits 1, the pytest plugin fails them); the report marks them
     #: KNOWN FAIL with the reason, and its test accepts a failure only when it is listed here.
     known_failures: dict[str, str] = {}
+    #: checks that guard a run but cannot tell a right model from a wrong one, {check name: why};
+    #: their verdicts carry ``sanity=True`` and the kill matrix does not count them
+    sanity_checks: dict[str, str] = {}
     #: the problem kind an implementation must solve ("scalar", "coupled", "retraction"), or
     #: None for scenes that check the model itself
     problem_kind: str | None = None
@@ -122,7 +129,9 @@ class Scene:
         return "KNOWN FAIL" if v.check in self.known_failures else "**FAIL**"
 
     def verdict(self, check: str, value, reference, tolerance, passed, detail: str = "") -> Verdict:
-        return Verdict(self.name, check, value, reference, tolerance, bool(passed), detail)
+        return Verdict(
+            self.name, check, value, reference, tolerance, bool(passed), detail, check in self.sanity_checks
+        )
 
     def within(self, check: str, value: float, reference: float, rel_tol: float, detail: str = ""):
         """Verdict for |value - reference| <= rel_tol |reference| (NaN never passes)."""

@@ -100,6 +100,10 @@ class DefectAnnihilation(Scene):
     max_level = 1
     problem_kind = "defects"
     backflow = False
+    sanity_checks = {
+        "rate against the one-constant estimate 8 L1 Gamma / ln(R_s/r_c)": "a factor-2 band about a "
+        "logarithmic estimate whose cut-offs R_s, r_c are set to order of magnitude only",
+    }
 
     settings = {
         "solver": Setting(

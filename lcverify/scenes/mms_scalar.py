@@ -25,7 +25,7 @@ import functools
 import pandas as pd
 import sympy as sp
 
-from lcverify.convergence import convergence_table, judge_table
+from lcverify.convergence import convergence_table, judge_table, with_expected
 from lcverify.protocol import ScalarProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
@@ -129,7 +129,7 @@ class ScalarMMS(Scene):
         ]
 
     def checks(self, run):
-        table = run.tables["convergence"]
+        table, notes = with_expected(run.tables["convergence"], {**SPACE_EXPECTED, **TIME_EXPECTED})
         verdicts = judge_table(table, ORDER_TOL, "last2")
         out = []
         for v in verdicts.itertuples():
@@ -142,7 +142,8 @@ class ScalarMMS(Scene):
                     v.expected,
                     ORDER_TOL,
                     bool(v.passed),
-                    f"last two pairwise orders; finest error {finest:.3e}",
+                    f"last two pairwise orders; finest error {finest:.3e}"
+                    + "".join(f"; {n}" for n in notes if n.startswith(f"{v.case} {v.field} {v.norm}:")),
                 )
             )
         return out

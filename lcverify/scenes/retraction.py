@@ -286,10 +286,24 @@ class Retraction(Scene):
         delta = np.abs(theory.shape_amplitude(np.asarray(obs["D"], dtype=float), self.geometry))
         return fit_decay_time(obs["t"], delta, FIT_WINDOW[0] * tau, FIT_WINDOW[1] * tau)
 
+    def reference_time(self, run) -> tuple[float, str]:
+        """The small-deformation decay time of the run's viscosity ratio, from :mod:`lcverify.theory`
+        (never the ``tau_theory`` a results directory states), and a note when the stated one
+        differs from it (reported, not used)."""
+        tau = self.theory_time(float(run.parameters.get("viscosity_ratio", 1.0)))
+        stated = run.parameters.get("tau_theory")
+        try:
+            stated = float(stated)
+        except (TypeError, ValueError):
+            return tau, ""
+        if not math.isclose(stated, tau, rel_tol=1e-9):
+            return tau, f"; the results state tau_theory {stated:.6g}, not used (theory: {tau:.6g})"
+        return tau, ""
+
     def judged_decay_time(self, run) -> float:
         """The decay time the rate check judges: the mean rate of the run's shapes
         (:func:`pair_decay_time` over :meth:`shape_tables`)."""
-        tau = run.parameters["tau_theory"]
+        tau, _ = self.reference_time(run)
         return pair_decay_time([self.fitted_decay_time(t, tau) for _, t in self.shape_tables(run)])
 
     @staticmethod
@@ -431,7 +445,8 @@ class Retraction(Scene):
         return {**settings, "D0": D0, "reynolds": m.preset(key).groups()["Re"]}
 
     def checks(self, run):
-        obs, tau = run.observables, run.parameters["tau_theory"]
+        obs = run.observables
+        tau, stated = self.reference_time(run)
         if run.parameters.get("baseline") == "paper":  # large deformation: no small-D theory
             loss = abs(obs.volume.iloc[-1] / obs.volume.iloc[0] - 1.0)
             drops = bool((obs.D.diff().dropna() <= 1e-12).all())
@@ -466,7 +481,7 @@ class Retraction(Scene):
                 tau,
                 RATE_TOL,
                 f"cahn {run.parameters.get('cahn_used', math.nan):g}: {how} on t in "
-                f"[{lo:g}, {hi:g}] tau; relative error {abs(measured / tau - 1):.3%}",
+                f"[{lo:g}, {hi:g}] tau; relative error {abs(measured / tau - 1):.3%}{stated}",
             ),
             self.verdict(
                 "drop volume loss", loss, 0.0, VOLUME_TOL, loss <= VOLUME_TOL, "|V(t_end)/V(0) - 1|"

@@ -61,6 +61,11 @@ class SaturnRing(Scene):
     summary = "Q outside a sphere with homeotropic anchoring: the Saturn ring's radius, core and energy"
     max_level = 1
     problem_kind = "saturn"
+    sanity_checks = {
+        "one ring on the equator in every run": "the strong anchoring on the sphere and the uniform far "
+        "field force a -1/2 ring by topology; its place on the equator follows from the symmetry",
+        "relaxation lowers the free energy": "holds for any gradient flow, whatever its energy",
+    }
 
     settings = {
         "solver": Setting(

@@ -47,19 +47,18 @@ Checks (each names its source):
   last fifth of the run is below ``STEADY_FRACTION`` = 0.2 of the N/N decay rate 1/tau_NN
   (fitted to ln D of the N/N run on D in [D0/20, D0/2]). Not judged in Case 7 (nothing to relax
   to).
-* **Fig. 9, speed**: D(t) against the N/N baseline (both fluids Newtonian, the viscosity and
-  density of the isotropic one; the same mesh, eps, mobility and time-step tolerance, its step
-  limited to ``NN_DT_MAX``, so that their difference is the nematic's), compared at
-  t_c = min(10, t_end), the end of Fig. 9's window:
-  slower (Cases 1, 2, 3, 5, 6): D(t_c) > (1 + ``SPEED_TOL``) D_NN(t_c); faster (Cases 4, 8):
-  D(t_c) < (1 - ``SPEED_TOL``) D_NN(t_c). SPEED_TOL = 0.1 is over twice the time-stepping error
-  of the ratio at t = 10, measured: cutting rtol fourfold changes the nematic D(10) by 1.7 %
-  (Case 1); cutting the N/N run's largest step ``NN_DT_MAX`` = 0.25 to 0.1 changes D_NN(10) by
-  2.2 % (planar) and 1.6 % (axisymmetric). The N/N run needs that step limit: D_NN(10) ~ 1e-3
-  is small against the absolute tolerance, and with the nematic run's ``DT_MAX`` = 2 it was
-  35 % low (0.00094 against 0.00146, also what drop.solve_retraction gives). Case 7
-  ("slightly slower", and "can be faster or slower ... depending on initial conditions and
-  parameter values") is reported, not judged.
+* **Fig. 9, speed**: the early retraction against the N/N baseline (both fluids Newtonian, the
+  viscosity and density of the isotropic one; the same mesh, eps, mobility and time-step
+  tolerance, its step limited to ``NN_DT_MAX``, so that their difference is the nematic's): the
+  mean decay rate of D over t <= ``FIG9_WINDOW`` = 2, k = ln(D(0)/D(2))/2 (infinite once D has
+  crossed zero), the retraction the paper's Fig. 9 talks about while the interface moves. Slower
+  (Cases 1, 2, 3, 5, 6): k/k_NN < 1 - ``SPEED_TOL``; faster (Cases 4, 8): k/k_NN > 1 + SPEED_TOL;
+  Case 7, "slightly slower" in the paper: k/k_NN < 1 (no margin: the paper's "slightly" would
+  not survive one). SPEED_TOL = 0.1 was set for the former test (D/D_NN at t = 10, where cutting
+  rtol fourfold changed D by 1.7 % and cutting the N/N step to 0.1 changed D_NN by 2.2 %) and
+  kept for this one; the level-0 ratios had been seen when it was kept. The former test compared
+  D/D_NN at t = 10, when D has settled at its steady offset: it reduced to the sign of the final
+  shape and hid that the "slower" drops retract faster than N/N until t = 2.5-3.7 at level 0.
 * **Fig. 3, defects**: at least one defect core (q <= 0.5 in the nematic phase, phi < -0.5) at
   t_end; every case of Fig. 3 has defects.
 * **Run sanity**: the drop volume (int of its phase fraction over the domain) changes by less
@@ -102,7 +101,8 @@ SPHERICAL_TOL = 0.01
 STEADY_FRACTION = 0.2
 SPEED_TOL = 0.1
 VOLUME_TOL = 0.01
-FIG9_TIME = 10.0
+FIG9_TIME = 10.0  # Fig. 9's plotted window
+FIG9_WINDOW = 2.0  # the early retraction judged
 #: the largest time step of the nematic run and of the N/N run (as drop.DropOptions), in eta_i R / sigma
 DT_MAX, NN_DT_MAX = 2.0, 0.25
 CORE_COLUMNS = (
@@ -126,7 +126,7 @@ CASES = {
     4: (PLANAR, ISO, H, "vertical", "x0", "faster", "two -1/2 point defects outside, at the equator"),
     5: (AXI, NEM, P, "vertical", "x1", "slower", "two boojums at the poles"),
     6: (AXI, ISO, P, "vertical", "x1", "slower", "two boojums at the poles"),
-    7: (AXI, NEM, H, "vertical", "sphere", None, "a small ring at the centre"),
+    7: (AXI, NEM, H, "vertical", "sphere", "slightly slower", "a small ring at the centre"),
     8: (AXI, ISO, H, "vertical", "x0", "faster", "a Saturn ring outside"),
 }
 
@@ -154,6 +154,16 @@ def preset_name(geometry: str) -> str:
 def mobility_si(geometry: str, cahn: float) -> float:
     """gamma(eps) = gamma_0 (eps / eps_0)^2, gamma_0 the preset's (docs/retraction_theory.md)."""
     return m.PRESETS[preset_name(geometry)]["gamma"] * (cahn / EPS0) ** 2
+
+
+def early_rate(t, D, window: float = FIG9_WINDOW) -> float:
+    """k = ln(D(0) / D(window)) / window, the mean decay rate of D over [0, window]; infinite
+    when D has reached or crossed zero by then, nan when D(0) <= 0."""
+    t, D = np.asarray(t, dtype=float), np.asarray(D, dtype=float)
+    d0, d1 = float(D[0]), float(np.interp(window, t, D))
+    if not d0 > 0:
+        return math.nan
+    return math.inf if d1 <= 0 else math.log(d0 / d1) / window
 
 
 def fit_rate(t, y, lo, hi) -> float:
@@ -235,12 +245,15 @@ class SeedCase(Scene):
         along = ax[1] if self.shape == "x1" else ax[0]
         return f"Fig. 3: steady drop elongated along {along}"
 
+    def _speed_check(self):
+        return f"Fig. 9: early retraction (t <= {FIG9_WINDOW:g}) {self.speed} than the N/N baseline"
+
     def check_names(self, settings):
         names = [self._shape_check()]
         if self.shape != "sphere":
             names.append("Fig. 3: the elongation is steady at t_end")
         if self.speed:
-            names.append(f"Fig. 9: D(t) {self.speed} than the N/N baseline")
+            names.append(self._speed_check())
         names.append("Fig. 3: a defect core at t_end")
         if self.case in WINDING:
             names.append(f"Fig. 3: the core is a {WINDING[self.case]:+g} disclination")
@@ -370,7 +383,6 @@ class SeedCase(Scene):
         base = run.tables.get("baseline")  # the N/N run's own steps (<= NN_DT_MAX): no second interpolation
         src = (base.t, base.D) if base is not None and "D" in base else (obs.t, obs.D_NN)
         D_nn = float(np.interp(t_c, *src))
-        ratio = D / D_nn if D_nn != 0 else math.nan
         cross = _crossing(obs)
         if self.shape == "sphere":
             out.append(
@@ -380,9 +392,7 @@ class SeedCase(Scene):
                     0.0,
                     SPHERICAL_TOL,
                     abs(e) < SPHERICAL_TOL,
-                    f"t = {t_end:g}: b - a = {e:.4g} (N/N: {e_nn:.4g}); a = {last.a:.4f}, b = {last.b:.4f}; "
-                    f"Fig. 9, not judged: D / D_NN at t = {t_c:g}: {D:.4g} / {D_nn:.4g}, D - D_NN changes "
-                    f"sign at t = {cross}",
+                    f"t = {t_end:g}: b - a = {e:.4g} (N/N: {e_nn:.4g}); a = {last.a:.4f}, b = {last.b:.4f}",
                 )
             )
         else:
@@ -417,15 +427,21 @@ class SeedCase(Scene):
                 )
             )
         if self.speed:
-            ok = ratio > 1 + SPEED_TOL if self.speed == "slower" else ratio < 1 - SPEED_TOL
+            k, k_nn = early_rate(obs.t, obs.D), early_rate(*src)
+            ratio = k / k_nn if k_nn > 0 else math.nan
+            limit = {"slower": 1 - SPEED_TOL, "faster": 1 + SPEED_TOL, "slightly slower": 1.0}[self.speed]
+            ok = ratio > limit if self.speed == "faster" else ratio < limit
             out.append(
                 self.verdict(
-                    f"Fig. 9: D(t) {self.speed} than the N/N baseline",
+                    self._speed_check(),
                     ratio,
                     1.0,
-                    SPEED_TOL,
+                    abs(limit - 1.0),
                     bool(ok),
-                    f"D / D_NN at t = {t_c:g}: {D:.4g} / {D_nn:.4g}; D - D_NN changes sign at t = {cross}",
+                    f"mean decay rate of D over t <= {FIG9_WINDOW:g}: {k:.4g} (N/N: {k_nn:.4g}), "
+                    "ratio must be "
+                    f"{'>' if self.speed == 'faster' else '<'} {limit:g}; D / D_NN at t = {t_c:g}: "
+                    f"{D:.4g} / {D_nn:.4g}; D - D_NN changes sign at t = {cross}",
                 )
             )
         n = int(last.cores)
@@ -609,11 +625,42 @@ def _crossing(obs) -> str:
 #: (9.09, 7.59, 10.22, -3.64, 5.91, 5.92, -0.84 against 9.14, 7.53, 10.44, -3.64, 5.91, 5.91,
 #: -0.88), and the stored t = 40 runs cut at t = 16, 20, 24 or 30 give every check of Cases 1-6 and
 #: 8 the same verdict. Case 7's nearly-spherical drop (|b - a| = 0.0159 at t = 20, 0.0108 at
-#: t = 30) needs the whole default window.
+#: t = 30) is judged in the same window as the others: its shape check fails there (known failure).
 REPORT_T_END = 20.0
 REPORT_CELLS_PER_EPS = 1.5
 REPORT_SETTINGS = {n: {"cells_per_eps": REPORT_CELLS_PER_EPS, "t_end": REPORT_T_END} for n in range(1, 9)}
-REPORT_SETTINGS[7] = {"cells_per_eps": REPORT_CELLS_PER_EPS}
+
+#: k/k_NN of the early-retraction check and the time D - D_NN changes sign, measured at the report
+#: settings (level 0: eps = 0.1 R, 1.5 cells per eps): the "slower" drops of the paper retract
+#: faster than their N/N baseline at first. Level 0 is not the paper's regime (eps five times
+#: the paper's, h coarser than the coherence length); whether the paper's order returns at
+#: eps = 0.02 R is not measured yet.
+_EARLY_FASTER = {
+    1: (1.058, 2.72),
+    2: (1.098, 3.31),
+    3: (1.047, 2.5),
+    5: (1.153, 3.18),
+    6: (1.231, 3.69),
+    7: (1.414, 0.068),
+}
+
+
+def _known_failures(n: int) -> dict:
+    out = {}
+    if n in _EARLY_FASTER:
+        ratio, cross = _EARLY_FASTER[n]
+        speed = CASES[n][5]
+        out[f"Fig. 9: early retraction (t <= {FIG9_WINDOW:g}) {speed} than the N/N baseline"] = (
+            f"measured at level 0: k/k_NN = {ratio:g} (faster than N/N, not {speed}); "
+            + (f"D falls below D_NN until t = {cross:g}" if n != 7 else "D crosses zero before t = 5")
+            + ". Level 0's interface is five times the paper's; the paper's regime is not run yet."
+        )
+    if n == 7:
+        out[f"Fig. 3: steady drop nearly spherical (|b - a| < {SPHERICAL_TOL:g} R)"] = (
+            "measured at the report's t_end = 20: |b - a| = 0.0159 R, still relaxing (0.0108 R at "
+            "t = 30, within the bound only by t = 40, the window it was once given alone)"
+        )
+    return out
 
 
 def _make(n: int) -> SeedCase:
@@ -626,6 +673,7 @@ def _make(n: int) -> SeedCase:
             "case": n,
             "name": f"seed-case-{n}",
             "report_settings": REPORT_SETTINGS[n],
+            "known_failures": _known_failures(n),
             "summary": f"Fig. 3 Case {n}: {drop} drop in a{'n' if host == 'isotropic' else ''} {host} host, "
             f"{anch} anchoring, {geo}: steady shape (Fig. 3) and D(t) against N/N (Fig. 9)",
         },

@@ -11,12 +11,16 @@ and stepping; no N/N baseline) at each elastocapillary length l_ec* = L1 / (sigm
 Checks, with the paper's words:
 
 * "the deformation |b_s - a_s| is indeed approximately proportional to l_ec*" (Fig. 5: "the lines
-  are least-square fitted"): per case, the least-squares line through the origin,
-  k = sum(l y) / sum(l^2), leaves an RMS residual of at most ``PROPORTIONAL_TOL`` of the largest
-  |b - a|; and b - a keeps the sign of Fig. 3's axis at every l_ec*. ``PROPORTIONAL_TOL`` = 10 %
-  was set after the planar sweep of docs/seed_cases.md (residuals 2.2-4.6 %) and before any
-  axisymmetric point was run. Case 7 ("degenerate with negligible drop deformation regardless
-  of l_ec*") is judged instead by |b - a| < ``SPHERICAL_TOL`` R at every l_ec*.
+  are least-square fitted"): per case, the exponent p of the least-squares power law
+  |b - a| = C l_ec*^p (a line in log-log), with its standard error, within ``EXPONENT_TOL`` = 0.2
+  of 1; and b - a keeps the sign of Fig. 3's axis at every l_ec*. The band is this scene's
+  reading of "approximately", chosen after the level-0 sweeps (p = 0.85-0.92 planar, 0.92-0.97
+  axisymmetric, standard errors 0.006-0.034; docs/seed_cases.md). The former test, an RMS
+  residual of at most 10 % about the line through the origin, passed any power law with
+  0.7 <= p <= 1.45 on three points. The slope k of the line through the origin
+  (:func:`proportional_fit`) is still reported and compared between Cases 1 and 3. Case 7
+  ("degenerate with negligible drop deformation regardless of l_ec*") is judged instead by
+  |b - a| < ``SPHERICAL_TOL`` R at every l_ec*.
 * "In Cases 1 and 3 ... the data points overlap" (Fig. 7 text, of Fig. 5a): their slopes differ
   by at most ``OVERLAP_TOL`` (planar).
 * Fig. 7: "the defect gradually approaches the drop interface and d_s* decreases"; "the
@@ -42,13 +46,23 @@ from lcverify.scenes.base import Scene, Setting
 from lcverify.scenes.retraction import _checkpoint
 from lcverify.scenes.seed_cases import AXIS_NAMES, CASES, SPHERICAL_TOL, SeedCase, snapshot_kwargs
 
-#: the least-squares line through the origin may leave this RMS residual, over the largest |b - a|
-PROPORTIONAL_TOL = 0.10
+#: |p - 1| of the fitted power law |b - a| ~ l_ec*^p
+EXPONENT_TOL = 0.2
 #: Cases 1 and 3 overlap: their slopes differ by at most this, relative
 OVERLAP_TOL = 0.10
 GEOMETRY_CASES = {"planar": (1, 2, 3, 4), "axisymmetric": (5, 6, 7, 8)}
 #: the seed-case settings a sweep passes on to each run
 PASSED_ON = ("cahn", "cells_per_eps", "t_end", "rtol", "l_e")
+
+
+def power_fit(l_ec, elongation) -> tuple[float, float]:
+    """(p, standard error of p) of the least-squares line ln|y| = ln C + p ln l (se nan with 2 points)."""
+    x, y = np.log(np.asarray(l_ec, float)), np.log(np.abs(np.asarray(elongation, float)))
+    p, c = np.polyfit(x, y, 1)
+    if len(x) < 3:
+        return float(p), math.nan
+    r = y - (p * x + c)
+    return float(p), float(np.sqrt(np.sum(r**2) / (len(x) - 2) / np.sum((x - x.mean()) ** 2)))
 
 
 def proportional_fit(l_ec, elongation) -> tuple[float, float]:
@@ -174,14 +188,16 @@ class ElastocapillaryScaling(Scene):
                 )
                 continue
             k, rms = proportional_fit(g.l_ec, np.abs(y))
+            p, se = power_fit(g.l_ec, y) if np.all(y != 0) else (math.nan, math.nan)
             out.append(
                 self.verdict(
                     f"Fig. 5: |b - a| proportional to l_ec* (Case {n})",
-                    rms,
-                    0.0,
-                    PROPORTIONAL_TOL,
-                    rms <= PROPORTIONAL_TOL,
-                    f"RMS residual / max |b - a| of |b - a| = k l_ec*, k = {k:.3f}, over l_ec* {ladder}",
+                    p,
+                    1.0,
+                    EXPONENT_TOL,
+                    abs(p - 1.0) <= EXPONENT_TOL,
+                    f"|b - a| ~ l_ec*^p: p = {p:.3f} +- {se:.3f} (standard error) over l_ec* {ladder}; "
+                    f"line through the origin k = {k:.3f}, RMS residual {rms:.1%} of max |b - a|",
                 )
             )
             sign = 1.0 if CASES[n][4] == "x1" else -1.0

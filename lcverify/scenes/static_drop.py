@@ -8,13 +8,24 @@ any velocity is a discretisation artefact (spurious current), measured by max |v
 sigma/eta.
 
 Ladder: eps in {0.1, 0.05, 0.025} at 2 cells per eps (level 1 adds 0.0125), and 1 vs 2
-cells per eps at eps = 0.1. Checks: Delta p at the finest eps within 3 % of Laplace (the
-diffuse interface adds a correction that falls like eps^2: 2.6/0.70/0.21 % planar,
-6.0/1.6/0.46 % axisymmetric at eps = 0.1/0.05/0.025, pairwise orders 1.9, 1.7 planar and 1.9,
-1.8 axisymmetric, when this was written), the pressure-jump error falling at least like eps
-over the three eps (observed order >= 1, every pair), spurious currents below 1e-3 sigma/eta
-on the finest mesh and smaller on the finer mesh. Pressure means over r < 0.5 and r > 1.5,
-after t = 1 eta R/sigma.
+cells per eps at eps = 0.1. The diffuse interface adds a correction to the jump that falls like
+eps^2. Measured at level 0 (the convergence study behind the tolerances): 2.6/0.70/0.21 %
+planar, 6.0/1.6/0.46 % axisymmetric at eps = 0.1/0.05/0.025, pairwise orders 1.9, 1.7 planar
+and 1.9, 1.8 axisymmetric; the eps^2 Richardson value of the two finest rungs is within 0.05 %
+(planar) and 0.07 % (axisymmetric) of Laplace. Checks, tolerances set after that measurement
+with a margin of at least 2:
+
+* Delta p at the finest eps within ``LAPLACE_TOL`` = 1 % of Laplace (twice the axisymmetric
+  error measured; it was 3 %, six times the error, when the study had not been made);
+* the error falls like eps^2: every pairwise order within ``ORDER_BAND`` = 0.5 of 2 (it was
+  "order >= 1", which an O(eps) error passes);
+* the eps^2 Richardson extrapolation of the two finest rungs within ``EXTRAPOLATED_TOL`` =
+  0.25 % of Laplace (3.5 times the larger error measured): a surface tension 1 % off fails it;
+* spurious currents below 1e-3 sigma/eta on the finest mesh and smaller on the finer mesh.
+
+The reference Delta p = sigma/R (planar) or 2 sigma/R is the suite's own
+(:func:`lcverify.theory.laplace_pressure_jump`), never a column of stored results. Pressure
+means over r < 0.5 and r > 1.5, after t = 1 eta R/sigma.
 Cost: about 40 s (axisymmetric), 55 s (planar) on the 2-core machine (band mesh,
 reference_solver.skfem.drop.band_mesh: fine only near the interface).
 """
@@ -23,13 +34,15 @@ from __future__ import annotations
 
 import pandas as pd
 
-from lcverify.convergence import judge_order
+from lcverify.convergence import judge_order, richardson_extrapolate
 from lcverify.protocol import RetractionProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
 from lcverify.scenes.retraction import RETRACTION_SOLVER, _checkpoint, mobility
 
-LAPLACE_TOL = 0.03
+LAPLACE_TOL = 0.01
+ORDER_BAND = 0.5
+EXTRAPOLATED_TOL = 0.0025
 SPURIOUS_MAX = 1e-3
 RUNGS = ((0.1, 1.0), (0.1, 2.0), (0.05, 2.0), (0.025, 2.0))  # (eps, cells per eps)
 
@@ -42,7 +55,8 @@ class StaticDrop(Scene):
     def check_names(self, settings):
         return [
             "pressure jump against Young-Laplace (finest eps)",
-            "pressure-jump error falls with eps (order >= 1)",
+            "pressure-jump error falls like eps^2",
+            "pressure jump extrapolated to eps -> 0 against Young-Laplace",
             "spurious currents, finest mesh (sigma/eta)",
             "spurious currents fall with h at eps = 0.1",
         ]
@@ -108,20 +122,34 @@ class StaticDrop(Scene):
         return Run(self.name, level, settings, obs, cost, tables={"ladder": ladder})
 
     def checks(self, run):
+        from lcverify import theory
+
         lad = run.tables["ladder"]
-        eps_ladder = lad[lad.cells_per_eps == 2.0]
+        laplace = theory.laplace_pressure_jump(1.0, 1.0, self.geometry)
+        eps_ladder = lad[lad.cells_per_eps == 2.0].sort_values("eps", ascending=False)
+        error = (eps_ladder.pressure_jump / laplace - 1.0).abs()
         finest = eps_ladder.iloc[-1]
-        p, ok, rule = judge_order(eps_ladder.eps, eps_ladder.error, 1.0, 0.0, "min")
+        p, ok, rule = judge_order(eps_ladder.eps, error, 2.0, ORDER_BAND, "all")
+        two = eps_ladder.iloc[-2:]
+        extrapolated = richardson_extrapolate(two.eps, two.pressure_jump, 2.0)
         h_pair = lad[lad.eps == 0.1].sort_values("h", ascending=False)
         return [
             self.within(
                 "pressure jump against Young-Laplace (finest eps)",
                 finest.pressure_jump,
-                finest.laplace,
+                laplace,
                 LAPLACE_TOL,
-                f"eps = {finest.eps:g}; error {finest.error:.3%}",
+                f"eps = {finest.eps:g}; error {abs(finest.pressure_jump / laplace - 1):.3%}",
             ),
-            self.verdict("pressure-jump error falls with eps (order >= 1)", p, 1.0, 0.0, ok, rule),
+            self.verdict("pressure-jump error falls like eps^2", p, 2.0, ORDER_BAND, ok, rule),
+            self.within(
+                "pressure jump extrapolated to eps -> 0 against Young-Laplace",
+                extrapolated,
+                laplace,
+                EXTRAPOLATED_TOL,
+                f"eps^2 Richardson value of eps = {two.eps.iloc[0]:g}, {two.eps.iloc[1]:g}: "
+                f"{extrapolated:.6g}; error {abs(extrapolated / laplace - 1):.3%}",
+            ),
             self.verdict(
                 "spurious currents, finest mesh (sigma/eta)",
                 finest.max_speed,
