@@ -109,3 +109,42 @@ def test_defect_pair_with_flow_closes_its_budget_only_with_h_in_the_test_space_o
     table, _ = defects.solve(p)
     leaky = budget.relative_residual(table, 1.0)
     assert closed < budget.BUDGET_TOL < leaky, (closed, leaky)
+
+
+def _full_budget(dt, mutant=None):
+    """Plain and corrected (P subtracted) late residuals of the full model on a 3 x 3 mesh."""
+    import contextlib
+
+    from lcverify import mutants
+
+    c = coefficients("q-flow").with_(gamma=0.05)
+    with mutants.applied(mutant) if mutant else contextlib.nullcontext():
+        table, _ = energy.solve(EnergyProblem("full", c, 3, dt, 0.02))
+    late = table[table.t > 0.01 + 1e-12]
+    d = late.dissipation.max()
+    return np.abs(late.residual).max() / d, np.abs(late.residual - late.missing_power).max() / d
+
+
+def test_the_missing_power_of_eq_10_closes_the_full_budget():
+    """dE/dt + D does not fall with dt (eq. 10 leaves mu_nem out of mu); dE/dt + D - P does, at
+    first order; with the anchoring field's sign flipped, the dynamics no longer descend F_a
+    and the corrected residual stays O(1)."""
+    (plain1, corr1), (plain2, corr2) = _full_budget(0.004), _full_budget(0.002)
+    assert plain2 > 0.8 * plain1 and plain2 > 1.0
+    assert np.log2(corr1 / corr2) > 0.85
+    _, wrong = _full_budget(0.002, "anchoring-field-sign")
+    assert wrong > 3 * corr2
+
+
+def test_the_full_budget_verdict_judges_every_gamma():
+    from lcverify import scenes
+
+    scene = scenes.get("energy-budget-full")
+    rows = [
+        {"gamma": g, "dt": dt, "late_residual_less_P": r}
+        for g, pair in ((0.05, (0.2, 0.1)), (0.0125, (0.1, 0.05)))
+        for dt, r in zip((0.005, 0.0025), pair)
+    ]
+    assert scene._closure_verdict(pd.DataFrame(rows)).passed
+    rows[-1]["late_residual_less_P"] = 0.09  # one gamma stalls: a floor that dt does not remove
+    assert not scene._closure_verdict(pd.DataFrame(rows)).passed

@@ -43,6 +43,7 @@ BACKFLOW = "defect-annihilation-backflow"  # ~120 s
 OVERSHOOT = "hard-phi-overshoot"  # ~60 s
 RATIOS = "hard-density-viscosity-ratio"  # ~30 s
 LARGE_STEPS = "hard-large-steps"  # ~30 s
+STRONG_ANCHORING = "hard-strong-anchoring"  # Case 1 (planar anchoring) at l_e* = 0.001, ~25 s
 SEED_PLANAR_ANCHORING = "seed-case-1"  # nematic drop, planar anchoring, ~140 s
 SEED_HOMEOTROPIC = "seed-case-3"  # nematic drop, homeotropic anchoring, ~150 s
 SEED_AXI = "seed-case-5"  # axisymmetric nematic drop, ~140 s
@@ -316,8 +317,8 @@ CATALOGUE: tuple[Mutant, ...] = (
                 ("Xg = T.matvec(X, grad_phi)", "Xg = T.matvec(K, T.matvec(X, grad_phi))"),
             ),
         ),
-        (SEED_PLANAR_ANCHORING,),
-        (ENERGY_FULL,),
+        (STRONG_ANCHORING,),
+        (SEED_PLANAR_ANCHORING, ENERGY_FULL),
         catcher="an energy budget with planar anchoring and flow (energy-budget-full is homeotropic)",
     ),
     M(

@@ -20,9 +20,13 @@ BASELINE = "none"
 
 #: settings of the matrix runs where a scene's report settings are more than a mutant needs: the
 #: retraction scenes judge one rung, cahn 0.04 (their level-0 decay-time check), not the ladder
+#: the energy budget of the full model two mobilities (its checks need two), the Saturn ring two
+#: sizes (its trend needs two)
 MATRIX_SETTINGS: dict[str, dict] = {
     "newtonian-retraction-axi": {"rungs": 1, "cahn": 0.04},
     "newtonian-retraction-planar": {"rungs": 1},
+    "energy-budget-full": {"gammas": "0.05,0.0125"},
+    "saturn-ring": {"sizes": "5,10"},
 }
 
 

@@ -30,6 +30,7 @@ import numpy as np
 import pandas as pd
 
 from lcverify.convergence import judge_order
+from lcverify.errors import SettingError
 from lcverify.protocol import EnergyProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
@@ -136,28 +137,53 @@ GAMMAS = (0.05, 0.0125, 0.003125)
 class EnergyBudgetFull(EnergyDecay):
     """energy-budget-full: the full model, where eq. (10) keeps the nematic energy out of mu.
 
-    Then no exact energy law holds: the missing power is about -gamma int grad mu_nem . grad mu,
-    mu_nem = dF_nem/dphi (concentration, anchoring), so the residual should not vanish as
-    dt -> 0 and should fall with the mobility. Measured over gamma = 0.05, 0.0125, 0.003125 at
+    Then the energy law is dE/dt = -D + P with the missing power P = -gamma int grad mu_nem .
+    grad mu, mu_nem = dF_nem/dphi (concentration, anchoring; the nematic and anchoring Ericksen
+    stresses balance the advective part, reference_solver.skfem.energy.missing_power). So the
+    plain residual dE/dt + D does not vanish as dt -> 0 and falls with the mobility, and the
+    residual with P subtracted closes at O(dt). Measured over gamma = 0.05, 0.0125, 0.003125 at
     dt = 0.005 and 0.0025 (t <= 0.1, the same data as energy-decay-q-flow plus a wavy phi).
-    Checks: the residual is a model effect (halving dt changes it by less than 25 %), and it
-    falls as gamma falls; the fitted exponent of residual against gamma is reported.
+    Checks: the plain residual is a model effect (halving dt changes it by less than 25 %) and
+    falls as gamma falls (the fitted exponent is reported); the residual less P, relative to the
+    dissipation, falls at order >= 1 - 0.15 in dt at every gamma (implicit Euler). The last check
+    judges every term of the model against F: a wrong sign or factor in M, G, S, tau_n, tau_ae or
+    the concentration that the energies do not share leaves an O(1) residual.
     """
 
     name = "energy-budget-full"
     summary = "full model: the budget residual left by the simplified mu of eq. (10), against gamma"
     subsystem = "full"
     max_level = 0
+    settings = {
+        **EnergyDecay.settings,
+        "gammas": Setting(
+            ",".join(f"{g:g}" for g in GAMMAS), "the mobilities gamma of the ladder (comma list, >= 2 values)"
+        ),
+    }
+
+    @staticmethod
+    def gammas(text) -> list[float]:
+        try:
+            values = sorted({float(v) for v in str(text).split(",") if v.strip()}, reverse=True)
+        except ValueError:
+            raise SettingError(f"setting 'gammas': expected a comma list of numbers, got {text!r}") from None
+        if len(values) < 2 or not all(0.0 < v <= 1.0 and np.isfinite(v) for v in values):
+            raise SettingError(f"setting 'gammas' = {text!r}: needs at least 2 values in (0, 1]")
+        return values
 
     def check_names(self, settings):
-        return ["budget residual is not a time-step error", "budget residual falls with gamma"]
+        return [
+            "budget residual is not a time-step error",
+            "budget residual falls with gamma",
+            "budget with the missing power of eq. (10) closes at order 1 in dt",
+        ]
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
         solve = load(settings["solver"])
         cost, rows = Cost(), []
         with Timer(cost):
-            for gamma in GAMMAS:
+            for gamma in self.gammas(settings["gammas"]):
                 for dt in (0.005, 0.0025):
                     c = coefficients("q-flow").with_(gamma=gamma)
                     table, info = solve(
@@ -171,6 +197,9 @@ class EnergyBudgetFull(EnergyDecay):
                             "gamma": gamma,
                             "dt": dt,
                             "late_residual": float(np.abs(late.residual).max() / late.dissipation.max()),
+                            "late_residual_less_P": float(
+                                np.abs(late.residual - late.missing_power).max() / late.dissipation.max()
+                            ),
                             "max_increase": float(np.diff(table.E.values).max()),
                             "wall_seconds": float(info["wall_seconds"]),
                         }
@@ -209,7 +238,24 @@ class EnergyBudgetFull(EnergyDecay):
                 + ", ".join(f"{g:g}: {v:.3e}" for g, v in zip(fine.gamma, res))
                 + f"; fitted exponent {slope:.2f}",
             ),
+            self._closure_verdict(lad),
         ]
+
+    def _closure_verdict(self, lad):
+        orders = []
+        for gamma, g in lad.groupby("gamma"):
+            p, _, _ = judge_order(g.dt, g.late_residual_less_P, 1.0, ORDER_TOL, "min")
+            orders.append((gamma, p, g.sort_values("dt").late_residual_less_P.iloc[0]))
+        worst = min(p for _, p, _ in orders)
+        return self.verdict(
+            "budget with the missing power of eq. (10) closes at order 1 in dt",
+            worst,
+            1.0,
+            ORDER_TOL,
+            worst >= 1.0 - ORDER_TOL,
+            "order of |dE/dt + D - P| / D (t > 0.05) from dt 0.005 to 0.0025 at gamma "
+            + ", ".join(f"{g:g}: {p:.2f} (finest {r:.2e})" for g, p, r in orders),
+        )
 
 
 def _scene(subsystem, summary):

@@ -32,7 +32,7 @@ from lcverify.model.free_energy import THIRD_AXIS
 from lcverify.model.terms import Terms
 from lcverify.protocol import EnergyProblem
 from reference_solver.skfem import kinematics as K
-from reference_solver.skfem import reduced
+from reference_solver.skfem import linalg, reduced
 from reference_solver.skfem.chns import StepContext
 from reference_solver.skfem.full_model import DYNAMIC, GROUPS, FullModel
 from reference_solver.skfem.newton import newton
@@ -135,6 +135,53 @@ def dissipation_of(f, system) -> dict:
     return out
 
 
+def nematic_chemical_potential(system, x) -> np.ndarray:
+    """mu_nem = dF_nem/dphi, F_nem = int c(phi) (f_LdG + f_e) + f_a, as its L2 projection onto
+    the space of phi: M mu_nem = int [c'(phi) (f_LdG + f_e) psi + (df_a / d grad phi) . grad psi].
+
+    Eq. (10) keeps this part of the chemical potential out of mu; :func:`missing_power` is what
+    that costs the energy law. c' by a central difference, df_a/d grad phi by complex steps
+    (f_a is a polynomial in grad phi)."""
+    f, S = state_fields(system, x), system.S
+    c, phi, g = system.c, f["phi"], f["grad_phi"]
+    h = 1e-6
+    dc = (
+        m.nematic_concentration(phi + h, system.threshold)
+        - m.nematic_concentration(phi - h, system.threshold)
+    ) / (2 * h)
+    bulk = dc * (m.ldg_energy_density(f["Q"], c) + m.elastic_energy_density(f["grad_Q"], c))
+    step = 1e-30
+    dfa = []
+    for k in range(2):
+        gk = [g[j] + (1j * step if j == k else 0.0) for j in range(3)]
+        fa = m.anchoring_energy_density(f["Q"], gk, system.c_anchor, system.anchoring, THIRD_AXIS)
+        dfa.append(np.imag(fa) / step)
+    table, w = S.table("phi"), f["wdx"]
+    local = (bulk * table.slots[0] + dfa[0] * table.slots[1] + dfa[1] * table.slots[2]) * w  # (n, e, q)
+    basis = S.bases["phi"]
+    rhs = np.bincount(table.dofs.ravel(), weights=local.sum(axis=2).ravel(), minlength=basis.N)
+
+    @skfem.BilinearForm
+    def mass(u, v, wf):
+        return u * v * K.weight(system.geo, wf.x)
+
+    return linalg.solve(mass.assemble(basis), rhs)
+
+
+def missing_power(system, x) -> float:
+    """P = -gamma int grad mu_nem . grad mu: the power eq. (10) leaves out of the energy law.
+
+    With mu the variational derivative of the whole F, dE/dt = -D exactly; with mu of the mixing
+    energy only, dE/dt = -D + int mu_nem (d_t phi + v . grad phi) = -D + P, the second form by
+    the Cahn-Hilliard equation tested with mu_nem (exact in the discrete equations, mu_nem being
+    in the test space of phi). The nematic and anchoring Ericksen stresses already balance the
+    advective part, as they do in the budgets that close."""
+    f = state_fields(system, x)
+    mu_nem = system.S.table("phi").interpolate(nematic_chemical_potential(system, x))
+    dot = mu_nem[1] * f["grad_mu"][0] + mu_nem[2] * f["grad_mu"][1]
+    return float(-system.c.gamma * np.sum(dot * f["wdx"]))
+
+
 def energies(system, x) -> dict:
     return energies_of(state_fields(system, x), system)
 
@@ -211,6 +258,8 @@ def solve(p: EnergyProblem, progress=None):
         rows.append(
             {"t": (k + 1) * p.dt, **e, **d, "residual": (e["E"] - rows[-1]["E"]) / p.dt + d["dissipation"]}
         )
+        if "phi" in S.names and "q0" in S.names:
+            rows[-1]["missing_power"] = missing_power(system, x_new)
         x = x_new
         if progress and (k + 1) % 20 == 0:
             progress(f"{p.subsystem} dt {p.dt:g}: step {k + 1}/{steps}, F {e['F']:.6g}")
