@@ -183,16 +183,21 @@ def cmd_mutants(args) -> int:
         return 0
     start = time.perf_counter()
     data = Path(args.out) / "data" / "mutants"
-    result = mx.run(
-        data,
-        args.mutants,
-        args.scenes,
-        args.full,
-        args.jobs,
-        args.level,
-        args.resume,
-        say=_progress(args.quiet),
-    )
+    if args.page_only:
+        result = mx.stored(data)
+        if not result.records:
+            raise SettingError(f"--page-only: no stored cells under {data / 'jobs'}")
+    else:
+        result = mx.run(
+            data,
+            args.mutants,
+            args.scenes,
+            args.full,
+            args.jobs,
+            args.level,
+            args.resume,
+            say=_progress(args.quiet),
+        )
     command = (
         "lcverify mutants"
         + "".join(
@@ -201,7 +206,7 @@ def cmd_mutants(args) -> int:
             if value
         )
         + (" --full" if args.full else "")
-        + f" --jobs {args.jobs}"
+        + (" --page-only" if args.page_only else f" --jobs {args.jobs}")
     )
     page = write_page(result, Path(args.out), command, time.perf_counter() - start)
     table = mx.counts(mx.mutant_table(result))
@@ -304,6 +309,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     mu.add_argument(
         "--list", action="store_true", help="list the chosen mutants and their scenes, run nothing"
+    )
+    mu.add_argument(
+        "--page-only",
+        action="store_true",
+        help="write the page from every cell stored under OUT/data/mutants/jobs, run nothing",
     )
     mu.add_argument("--quiet", action="store_true")
     mu.set_defaults(func=cmd_mutants)

@@ -77,9 +77,9 @@ RISE_TOL = 1e-10
 ENERGY_CHECKS = ("energy never rises", "energy budget closes")
 
 
-def budget_verdicts(scene, table: pd.DataFrame, t_from: float, what: str) -> list:
+def budget_verdicts(scene, table: pd.DataFrame, t_from: float, what: str, tol: float = BUDGET_TOL) -> list:
     """The two checks of a run whose model guarantees dE/dt = -D: E_n <= E_{n-1} at every
-    recorded step, and the relative residual over t > ``t_from`` within BUDGET_TOL.
+    recorded step, and the relative residual over t > ``t_from`` within ``tol`` (BUDGET_TOL).
     ``what``: the law, for the table (e.g. "d(F_m)/dt = -gamma|grad mu|^2 - 2 eta D:D")."""
     rise = energy_increase(table)
     rel = relative_residual(table, t_from)
@@ -96,8 +96,8 @@ def budget_verdicts(scene, table: pd.DataFrame, t_from: float, what: str) -> lis
             ENERGY_CHECKS[1],
             rel,
             0.0,
-            BUDGET_TOL,
-            bool(rel <= BUDGET_TOL),
+            tol,
+            bool(rel <= tol),
             f"{what}: max |dE/dt + D| / max D over t > {t_from:.3g} (trapezoidal between steps)",
         ),
     ]

@@ -99,7 +99,7 @@ def test_cli_check_json_lines_and_exit_code():
     lines = [json.loads(line) for line in proc.stdout.splitlines()]
     assert len(lines) == 12
     for obj in lines:
-        assert set(obj) == {"scene", "check", "value", "reference", "tolerance", "passed"}
+        assert set(obj) == {"scene", "check", "value", "reference", "tolerance", "passed", "sanity"}
         assert obj["passed"] is True
 
 

@@ -210,3 +210,64 @@ def test_the_pair_is_judged_on_its_mean_rate_and_its_worst_energy_budget():
     assert not budget.passed and budget.detail.startswith("oblate drop (worst of 2)")
     alone = scene.checks(Run(scene.name, 0, params, prolate, Cost()))[0]
     assert not alone.passed and alone.value == pytest.approx(tau / 0.96, rel=1e-9)
+
+
+def _static_run(scene, errors):
+    """A stored static-drop ladder whose pressure-jump errors at eps = 0.1, 0.05, 0.025 are given."""
+    from lcverify import theory
+    from lcverify.runs import Run
+
+    laplace = theory.laplace_pressure_jump(1.0, 1.0, scene.geometry)
+    rows = [
+        {
+            "eps": 0.1,
+            "cells_per_eps": 1.0,
+            "h": 0.1,
+            "pressure_jump": laplace * (1 + errors[0]),
+            "max_speed": 2e-4,
+        }
+    ]
+    for eps, err in zip((0.1, 0.05, 0.025), errors):
+        rows.append(
+            {
+                "eps": eps,
+                "cells_per_eps": 2.0,
+                "h": eps / 2,
+                "pressure_jump": laplace * (1 + err),
+                "max_speed": 1e-5,
+            }
+        )
+    import pandas as pd
+
+    return Run(scene.name, 0, {}, pd.DataFrame([{"t": 1.0}]), tables={"ladder": pd.DataFrame(rows)})
+
+
+@pytest.mark.parametrize(
+    "errors,failing",
+    [
+        ((0.026, 0.0070, 0.0021), set()),  # measured planar: O(eps^2)
+        (
+            (0.036, 0.018, 0.009),
+            {
+                "pressure-jump error falls like eps^2",
+                "pressure jump extrapolated to eps -> 0 against Young-Laplace",
+            },
+        ),
+        (
+            (0.036, 0.017, 0.012),
+            {
+                "pressure jump against Young-Laplace (finest eps)",
+                "pressure-jump error falls like eps^2",
+                "pressure jump extrapolated to eps -> 0 against Young-Laplace",
+            },
+        ),
+    ],
+)
+def test_static_drop_judges_the_eps_squared_convergence(errors, failing):
+    """An O(eps) error (a surface tension 1 % off shows as a floor) fails what the former checks
+    (3 % at the finest eps, order >= 1) passed."""
+    from lcverify import scenes
+
+    scene = scenes.get("static-drop-planar")
+    got = {v.check for v in scene.checks(_static_run(scene, errors)) if not v.passed}
+    assert got == failing

@@ -39,7 +39,7 @@ def test_the_catalogue_is_large_enough_and_names_what_each_mimics():
     known = set(scenes.names())
     for mu in catalogue.CATALOGUE:
         assert mu.mimics and mu.scenes
-        assert set(mu.all_scenes()) <= known, mu.name
+        assert {mx.split_column(s)[0] for s in mu.all_scenes()} <= known, mu.name
 
 
 @pytest.mark.parametrize("name", mutants.names())

@@ -267,3 +267,21 @@ def test_winding_number_of_a_half_integer_disclination(case, k, center):
     x = ds.S.join(parts)
     assert ds.winding(x, center, 0.15) == pytest.approx(k, abs=1e-6)
     assert ds.winding(x, (center[0] + 0.4, center[1] + 0.4), 0.15) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_the_speed_check_judges_the_early_retraction_not_the_settled_offset():
+    """A drop that retracts faster than N/N until t ~ 3 and then settles at a steady offset: the
+    former check (D / D_NN at t = 10) called it slower; the early rate calls it faster."""
+    t = np.linspace(0.0, 40.0, 401)
+    D_nn = 0.22 * np.exp(-t / 2)
+    early_fast = 0.02 + 0.2 * np.exp(-t / 1.2)
+    slow = scenes.get("seed-case-1")
+    run = _fake_run(slow, early_fast, D_nn, 2 * early_fast, 2 * D_nn)
+    verdict = {v.check: v for v in slow.checks(run)}[
+        "Fig. 9: early retraction (t <= 2) slower than the N/N baseline"
+    ]
+    assert not verdict.passed and verdict.value > 1.1
+    assert np.interp(10.0, t, early_fast) > 1.1 * np.interp(10.0, t, D_nn)  # what the former check saw
+    assert sc.early_rate(t, 0.2 * np.exp(-0.5 * t)) == pytest.approx(0.5)
+    assert sc.early_rate(t, 0.2 - 0.2 * t) == math.inf  # through zero before t = 2
+    assert math.isnan(sc.early_rate(t, -0.1 + 0 * t))

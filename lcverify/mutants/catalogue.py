@@ -35,6 +35,8 @@ STATIC = "static-drop-planar"  # Young-Laplace, ~40 s
 STATIC_AXI = "static-drop-axi"  # ~60 s
 RETRACT = "newtonian-retraction-planar"  # rate against theory, ~55 s
 RETRACT_AXI = "newtonian-retraction-axi"  # ~60 s (two processes)
+#: the planar retraction at viscosity ratio 4, where the rate depends on which phase is which
+RETRACT_VISCOUS = "newtonian-retraction-planar[viscosity_ratio=4]"  # ~90 s
 BASELINE = "newtonian-baseline-planar"  # ~30 s
 BASELINE_AXI = "newtonian-baseline-axi"  # ~35 s
 SATURN = "saturn-ring"  # ~85 s
@@ -134,8 +136,8 @@ CATALOGUE: tuple[Mutant, ...] = (
                 ("-c.A * Q[i][j] - c.B * Q2[i][j]", "-c.A * Q[i][j] + c.B * Q2[i][j]"),
             ),
         ),
-        (ENERGY_Q, MMS_Q),
-        (SATURN, DEFECTS),
+        (ENERGY_Q,),
+        (SATURN, DEFECTS, MMS_Q),
     ),
     M(
         "ldg-trace-term-printed",
@@ -146,8 +148,8 @@ CATALOGUE: tuple[Mutant, ...] = (
                 f"{NEMATIC}:ldg_molecular_field", ("(c.B / 3.0 * QQ if i == j", "(-c.B / 3.0 * QQ if i == j")
             ),
         ),
-        (ENERGY_Q, MMS_Q),
-        (SATURN, ENERGY_Q_FLOW),
+        (ENERGY_Q,),
+        (SATURN, ENERGY_Q_FLOW, MMS_Q),
         equivalent="the term is isotropic: it vanishes against every traceless test tensor of the "
         "reduced Q (planar and axisymmetric bases are traceless) and the carried H is traceless, "
         "so the discrete equations are unchanged",
@@ -241,8 +243,9 @@ CATALOGUE: tuple[Mutant, ...] = (
         MODEL,
         "S of eq. (15) without its xi terms while the stress of eq. (21) keeps them",
         (edit(f"{NEMATIC}:corotation", ("a = concentration * c.xi", "a = 0.0 * concentration * c.xi")),),
-        (ENERGY_Q_FLOW,),
         (BACKFLOW, MMS_Q),
+        (ENERGY_Q_FLOW,),
+        catcher=SHEAR_FLOW,
     ),
     M(
         "xi-dropped-everywhere",
@@ -252,8 +255,8 @@ CATALOGUE: tuple[Mutant, ...] = (
             edit(f"{NEMATIC}:corotation", ("a = concentration * c.xi", "a = 0.0 * concentration * c.xi")),
             edit(f"{NEMATIC}:nematic_stress", ("xi, L1 = c.xi, c.L1", "xi, L1 = 0.0, c.L1")),
         ),
-        (BACKFLOW,),
-        (ENERGY_Q_FLOW, SEED_HOMEOTROPIC),
+        (ENERGY_Q_FLOW,),
+        (BACKFLOW, SEED_HOMEOTROPIC),
         catcher=SHEAR_FLOW,
     ),
     M(
@@ -281,8 +284,8 @@ CATALOGUE: tuple[Mutant, ...] = (
         MODEL,
         "the distortion (Ericksen) stress +(1-phi)/2 L1 d_iQ:d_jQ instead of minus (eq. 21)",
         (edit(f"{NEMATIC}:nematic_stress", ("+ L1 * E[i][j])", "- L1 * E[i][j])")),),
-        (ENERGY_Q_FLOW,),
-        (BACKFLOW, MMS_FULL),
+        (BACKFLOW,),
+        (ENERGY_Q_FLOW, MMS_FULL),
     ),
     M(
         "ericksen-L1-doubled-in-stress",
@@ -291,6 +294,7 @@ CATALOGUE: tuple[Mutant, ...] = (
         (edit(f"{NEMATIC}:nematic_stress", ("+ L1 * E[i][j])", "+ 2.0 * L1 * E[i][j])")),),
         (ENERGY_Q_FLOW,),
         (BACKFLOW, MMS_FULL),
+        catcher=DEFECTS_SPECTRAL,
     ),
     M(
         "antisymmetric-stress-dropped",
@@ -303,8 +307,8 @@ CATALOGUE: tuple[Mutant, ...] = (
                 ("- QH[i][j]", "- 0.0 * QH[i][j]"),
             ),
         ),
-        (ENERGY_Q_FLOW,),
-        (BACKFLOW, MMS_FULL),
+        (BACKFLOW,),
+        (ENERGY_Q_FLOW, MMS_FULL),
     ),
     M(
         "eq20-as-printed",
@@ -398,7 +402,7 @@ CATALOGUE: tuple[Mutant, ...] = (
                 ),
             ),
         ),
-        (RATIOS,),
+        (RATIOS, RETRACT_VISCOUS),
         (MMS_CHNS, RETRACT),
         catcher=BOUNDARY_INTEGRAL,
     ),
@@ -408,8 +412,8 @@ CATALOGUE: tuple[Mutant, ...] = (
         DISCRETISATION,
         "the hoop entry u_r/r of the axisymmetric velocity gradient left out",
         (edit(f"{AXI}:grad_vector", ("[0.0, 0.0, u[0] / r]]", "[0.0, 0.0, 0.0 * u[0]]]")),),
-        (STATIC_AXI, MMS_CHNS_AXI),
-        (RETRACT_AXI,),
+        (RETRACT_AXI, MMS_CHNS_AXI),
+        (STATIC_AXI,),
     ),
     M(
         "axi-divergence-hoop-dropped",
@@ -488,14 +492,15 @@ CATALOGUE: tuple[Mutant, ...] = (
         ),
         (STATIC, MMS_CHNS),
         (DEFECTS, RETRACT),
+        catcher="the MMS ladders alone: the physical tolerances do not resolve an under-integrated P2 form",
     ),
     M(
         "bdf2-constant-step-weights",
         DISCRETISATION,
         "BDF2 with the constant-step weights (3/2, -2, 1/2) on variable steps",
         (wrap(f"{SK}.bdf:weights", _constant_step_weights),),
-        (LARGE_STEPS, MMS_HEAT),
-        (RETRACT, DEFECTS),
+        (DEFECTS, MMS_HEAT),
+        (RETRACT, LARGE_STEPS),
         catcher="a variable-step temporal MMS ladder (the MMS ladders use constant steps)",
     ),
     M(
@@ -506,14 +511,19 @@ CATALOGUE: tuple[Mutant, ...] = (
         (STATIC,),
         (RETRACT, MMS_CHNS),
         catcher=NEWTON_RATE,
+        equivalent="results-equivalent: with the (v, phi) block left out Newton still converges to "
+        "its tolerance (a quasi-Newton step), so every observable agrees (static drop: to 1e-9) and "
+        "only the cost can change; that is the benchmarks' business, not a check's",
     ),
     M(
         "error-estimate-off",
         DISCRETISATION,
         "the local error estimate of the adaptive step 100 times too small (steps grow unchecked)",
         (lambda: constant(f"{SK}.bdf:ERROR_CONSTANT", {1: 1.0 / 300.0, 2: 2.0 / 1100.0}),),
-        (LARGE_STEPS,),
-        (RETRACT, DEFECTS),
+        (DEFECTS,),
+        (RETRACT, LARGE_STEPS),
+        catcher="a check that the adaptive steps meet their tolerance (a run at rtol/4 agreeing to "
+        "the error the estimate promises; not planned yet)",
     ),
     # --- data handling -----------------------------------------------------------------------
     M(
@@ -521,8 +531,8 @@ CATALOGUE: tuple[Mutant, ...] = (
         DATA,
         "the time column of a drop run shifted by one output (each row labelled with the next time)",
         (wrap(f"{SK}.drop:solve_retraction", _shift_time_column),),
-        (RETRACT, LARGE_STEPS),
-        (BASELINE,),
+        (RETRACT,),
+        (LARGE_STEPS, BASELINE),
     ),
     M(
         "probe-axes-swapped",
@@ -542,7 +552,7 @@ CATALOGUE: tuple[Mutant, ...] = (
                 ),
             ),
         ),
-        (RETRACT_AXI, BASELINE),
+        (BASELINE, RETRACT_AXI),
         (SEED_AXI,),
     ),
     M(
@@ -559,7 +569,7 @@ CATALOGUE: tuple[Mutant, ...] = (
                 ),
             ),
         ),
-        (RETRACT, BASELINE),
+        (BASELINE, RETRACT),
         (STATIC,),
     ),
     M(

@@ -34,6 +34,18 @@ def settings_for(scene) -> dict:
     return {**scene.report_settings, **MATRIX_SETTINGS.get(scene.name, {})}
 
 
+def split_column(column: str) -> tuple[str, dict]:
+    """A matrix column, ``scene`` or ``scene[name=value,...]`` (a mutant that needs a regime the
+    scene's own settings do not reach), as (scene name, the extra settings)."""
+    name, _, rest = column.partition("[")
+    extra = {}
+    for item in rest.rstrip("]").split(","):
+        if "=" in item:
+            key, value = item.split("=", 1)
+            extra[key.strip()] = value.strip()
+    return name, extra
+
+
 def _number(x):
     try:
         x = float(x)
@@ -42,15 +54,16 @@ def _number(x):
     return x if math.isfinite(x) else None
 
 
-def run_cell(mutant: str, scene_name: str, level: int | None) -> dict:
+def run_cell(mutant: str, column: str, level: int | None) -> dict:
     from lcverify import mutants, scenes
 
+    scene_name, extra = split_column(column)
     scene = scenes.get(scene_name)
     level = scene.default_level if level is None else level
-    overrides = settings_for(scene)
+    overrides = {**settings_for(scene), **extra}
     record = {
         "mutant": mutant,
-        "scene": scene_name,
+        "scene": column,
         "level": level,
         "settings": {k: str(v) for k, v in overrides.items()},
     }

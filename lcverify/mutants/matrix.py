@@ -1,12 +1,18 @@
 """The kill matrix: every mutant through its scenes, each cell in a fresh process.
 
-A cell is (mutant, scene). Each scene also runs unmutated (the baseline, mutant ``none``) in the
-same matrix, at the same settings; a mutant is *killed* by a scene when a check fails that the
-baseline passes (so a scene's known failures never count), when the run raises (*crash*), or
-when it runs past ``timeout_factor`` times the baseline's wall time (*timeout*). Cells are run
-by ``jobs`` processes side by side, the most expensive baselines first; each cell writes
-``OUT/jobs/MUTANT__SCENE.json`` (:mod:`lcverify.mutants.job`), and ``--resume`` keeps the
-cells already written.
+A cell is (mutant, scene); a scene may carry extra settings, ``scene[name=value]``, where a
+mutant needs a regime the scene's report settings do not reach. Each scene also runs unmutated
+(the baseline, mutant ``none``) in the same matrix, at the same settings. A mutant is *killed*
+by a scene when a check fails that the baseline passes (so a scene's known failures never
+count; sanity checks, :attr:`~lcverify.scenes.base.Scene.sanity_checks`, do not count either),
+when the run raises (*crash*), or when it runs past ``timeout_factor`` times the baseline's wall
+time (*timeout*).
+
+Cells are run by ``jobs`` processes side by side, the most expensive baselines first. The quick
+matrix runs a mutant's physical scenes one at a time, in the order the catalogue lists them
+(cheapest first), and stops at the first that kills it; its MMS scenes always run, to show what
+they see. ``full`` runs every cell. Each cell writes ``OUT/jobs/MUTANT__SCENE.json``
+(:mod:`lcverify.mutants.job`), and ``resume`` keeps the cells already written.
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ import pandas as pd
 
 from lcverify.errors import SettingError
 from lcverify.mutants import catalogue, select
-from lcverify.mutants.job import BASELINE
+from lcverify.mutants.job import BASELINE, split_column
 
 KILLED, CRASH, TIMEOUT, SURVIVED, BASELINE_ERROR = "killed", "crash", "timeout", "survived", "baseline error"
 KILLS = (KILLED, CRASH, TIMEOUT)
@@ -45,7 +51,8 @@ class Cell:
 
     @property
     def stem(self) -> str:
-        return f"{self.mutant}__{self.scene}"
+        slug = "".join(ch if ch.isalnum() or ch in "-._" else "_" for ch in self.scene)
+        return f"{self.mutant}__{slug}"
 
 
 def plan(mutant_pattern=None, scene_pattern=None, full=False) -> list[Cell]:
@@ -59,7 +66,7 @@ def plan(mutant_pattern=None, scene_pattern=None, full=False) -> list[Cell]:
     cells = []
     for m in chosen:
         for s in m.all_scenes() if full else m.scenes:
-            if s not in known:
+            if split_column(s)[0] not in known:
                 raise SettingError(f"mutant {m.name!r} names an unknown scene {s!r}")
             if any(fnmatch.fnmatchcase(s, p) for p in pats):
                 cells.append(Cell(m.name, s))
@@ -181,8 +188,12 @@ def run(
     running: list[_Running] = []
     done, total = 0, len(todo)
     while todo or running:
+        if not full:  # quick: a mutant a physical scene has killed runs no further physical scene
+            for cell in [c for c in todo if _killed_physically(matrix, c.mutant) and not is_mms(c.scene)]:
+                todo.remove(cell)
+                total -= 1
         while todo and len(running) < jobs:
-            cell = _next_ready(todo, matrix, running)
+            cell = _next_ready(todo, matrix, running, exclusive=not full)
             if cell is None:
                 break
             running.append(_start(cell, level, out, jobs, _timeout(cell, matrix, timeout_factor)))
@@ -227,15 +238,38 @@ def run(
     return matrix
 
 
-def _next_ready(todo, matrix, running):
-    """The first cell whose baseline is done (so its timeout is known), or a baseline."""
+def _killed_physically(matrix, mutant) -> bool:
+    if mutant == BASELINE:
+        return False
+    return any(
+        m == mutant and not is_mms(s) and matrix.outcome(m, s)[0] in KILLS for (m, s) in list(matrix.records)
+    )
+
+
+def stored(out) -> Matrix:
+    """Every cell stored under ``out/jobs`` (a quick run and the further cells of full runs)."""
+    matrix = Matrix()
+    for path in sorted(Path(out, "jobs").glob("*.json")):
+        rec = _read(path)
+        if rec is not None and {"mutant", "scene", "status"} <= set(rec):
+            matrix.records[(rec["mutant"], rec["scene"])] = rec
+    return matrix
+
+
+def _next_ready(todo, matrix, running, exclusive=False):
+    """The first cell whose baseline is done (so its timeout is known), or a baseline; with
+    ``exclusive``, not a physical cell of a mutant that has one running (it may kill it)."""
     busy = {r.cell.scene for r in running if r.cell.mutant == BASELINE}
+    trying = {r.cell.mutant for r in running if r.cell.mutant != BASELINE and not is_mms(r.cell.scene)}
     for i, cell in enumerate(todo):
+        if exclusive and cell.mutant in trying and not is_mms(cell.scene):
+            continue
         if cell.mutant == BASELINE or ((BASELINE, cell.scene) in matrix.records):
             return todo.pop(i)
     # every remaining mutant cell waits for a baseline still running: start one anyway
-    if todo and not all(c.scene in busy for c in todo):
-        return todo.pop(0)
+    for i, cell in enumerate(todo):
+        if cell.scene not in busy and not (exclusive and cell.mutant in trying and not is_mms(cell.scene)):
+            return todo.pop(i)
     return None
 
 
@@ -248,7 +282,7 @@ def _timeout(cell, matrix, factor):
 
 def _report_seconds(scene: str) -> float:
     """The scene's wall seconds in the stored report (reports/data/SCENE/run.json), or 60."""
-    path = Path(__file__).resolve().parents[2] / "reports" / "data" / scene / "run.json"
+    path = Path(__file__).resolve().parents[2] / "reports" / "data" / split_column(scene)[0] / "run.json"
     rec = _read(path)
     try:
         return float(rec["cost"]["wall_seconds"])

@@ -170,16 +170,28 @@ class AnchoringMappings(Scene):
         return pd.DataFrame(rows)
 
     # --- checks -----------------------------------------------------------------------------
+    def references(self, run) -> dict:
+        """sigma, int phi'^4 and the sharp flat anchoring energies of the run's preset and director
+        (the suite's own, never the ``*_reference`` columns of stored results)."""
+        settings = self.resolve({k: run.parameters[k] for k in self.settings if k in run.parameters})
+        params = m.preset(settings["preset"])
+        c = params.coefficients()
+        W_s = params.W_s * params.R / params.L1
+        Q = m.uniaxial(c.q_e, _director(settings["director_angle_deg"]))
+        out = {"sigma": params.sigma * params.R / params.L1, "quartic": mp.quartic_exact(c.eps)}
+        for anchoring in m.ANCHORINGS:
+            out[anchoring] = mp.flat_anchoring_sharp(W_s, Q, mp.easy_state(c, anchoring, [1.0, 0.0, 0.0]))
+        return out
+
     def checks(self, run):
         obs = run.observables.iloc[0]
+        ref = self.references(run)
         out = [
-            self.within(
-                "sigma by quadrature (eq. 23)", obs.sigma_quadrature, obs.sigma_reference, QUADRATURE_TOL
-            ),
+            self.within("sigma by quadrature (eq. 23)", obs.sigma_quadrature, ref["sigma"], QUADRATURE_TOL),
             self.within(
                 "quartic integral by quadrature (eq. 26)",
                 obs.quartic_quadrature,
-                obs.quartic_reference,
+                ref["quartic"],
                 QUADRATURE_TOL,
             ),
         ]
@@ -188,11 +200,14 @@ class AnchoringMappings(Scene):
                 self.within(
                     f"flat {anchoring} anchoring energy = (W_s/2)||Q - Q_easy||^2",
                     obs[f"anchoring_{anchoring}_quadrature"],
-                    obs[f"anchoring_{anchoring}_reference"],
+                    ref[anchoring],
                     QUADRATURE_TOL,
                 )
             )
-        fe = run.tables["fe_ladder"]
+        fe = run.tables["fe_ladder"].copy()
+        fe["error"] = (
+            fe["value"] / fe["field"].map({"sigma": ref["sigma"], "quartic": ref["quartic"]}) - 1.0
+        ).abs()
         for (case, field), g in fe.groupby(["case", "field"], sort=False):
             expected = 2.0 * {"P1": 1, "P2": 2}[case]  # the scene's own order (quadrature of P_k: 2k)
             p, ok, rule = judge_order(g["h_over_eps"], g["error"], expected, ORDER_TOL, "last2")

@@ -61,6 +61,11 @@ DT_TOL = 0.01
 #: the energy law is judged after the initial layer, t > BUDGET_FROM t_ann (the analytic
 #: director field with uniform order relaxes its cores within t < 0.1)
 BUDGET_FROM = 0.1
+#: the budget residual the defect pairs may leave: 1 %, set after one measurement at the default
+#: steps (0.26 % without flow, 0.31 % with backflow: margin 3); the suite-wide BUDGET_TOL of 2 %
+#: let S without its xi terms pass (1.4 %, the kill matrix). Not yet from a study in the step
+#: tolerance.
+PAIR_BUDGET_TOL = 0.01
 LAW = {
     False: "d(F_LdG + F_e)/dt = -(1/Gamma) int |d_t Q|^2",
     True: "d(F_LdG + F_e + F_kin)/dt = -Gamma int H:H - int 2 eta D:D",
@@ -298,7 +303,7 @@ class DefectAnnihilation(Scene):
         )
         law = LAW[self.backflow]
         out += budget_verdicts(
-            self, run.observables, BUDGET_FROM * t_ann if math.isfinite(t_ann) else 0.0, law
+            self, run.observables, BUDGET_FROM * t_ann if math.isfinite(t_ann) else 0.0, law, PAIR_BUDGET_TOL
         )
         if not self.backflow:
             ts = lad[lad.ladder == "time step"].iloc[0]
