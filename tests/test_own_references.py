@@ -63,3 +63,22 @@ def test_edited_expected_orders_are_not_the_reference(tmp_path, capsys):
     assert verdicts["P1 L2 order"]["passed"] is False
     assert verdicts["P1 L2 order"]["reference"] == 2.0
     assert verdicts["P2 L2 order"]["passed"] is True
+
+
+def test_a_time_step_ladder_on_the_same_steps_proves_no_convergence(tmp_path, capsys):
+    """An error estimate that no longer steers the step gives two identical runs: the former
+    check passed them with a change of exactly 0."""
+    d = shutil.copytree(STORED / "defect-annihilation", tmp_path / "same-steps")
+    name = next((d / "tables").glob("*.csv")).name
+    table = pd.read_csv(d / "tables" / name)
+    coarse = table[(table.ladder == "mesh") & (table.cells_per_coherence == 1.0)].iloc[0]
+    table.loc[table.ladder == "time step", ["steps", "annihilation_time"]] = [
+        coarse.steps,
+        coarse.annihilation_time,
+    ]
+    table.to_csv(d / "tables" / name, index=False)
+    code, verdicts = _judged("defect-annihilation", d, capsys)
+    assert code == 1
+    assert [c for c, v in verdicts.items() if not v["passed"]] == [
+        "annihilation time converged in the time step"
+    ]

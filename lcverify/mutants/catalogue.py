@@ -35,8 +35,10 @@ STATIC = "static-drop-planar"  # Young-Laplace, ~40 s
 STATIC_AXI = "static-drop-axi"  # ~60 s
 RETRACT = "newtonian-retraction-planar"  # rate against theory, ~55 s
 RETRACT_AXI = "newtonian-retraction-axi"  # ~60 s (two processes)
-#: the planar retraction at viscosity ratio 4, where the rate depends on which phase is which
-RETRACT_VISCOUS = "newtonian-retraction-planar[viscosity_ratio=4]"  # ~90 s
+#: the axisymmetric retraction at viscosity ratio 4: Rallison's rate depends on which phase is the
+#: more viscous (the planar mode-2 rate depends on eta_drop + eta_host only, so the planar scene
+#: cannot tell them apart: measured, the swapped viscosities gave the same tau there)
+RETRACT_AXI_VISCOUS = "newtonian-retraction-axi[viscosity_ratio=4]"  # ~5 min, two processes
 BASELINE = "newtonian-baseline-planar"  # ~30 s
 BASELINE_AXI = "newtonian-baseline-axi"  # ~35 s
 SATURN = "saturn-ring"  # ~85 s
@@ -402,8 +404,8 @@ CATALOGUE: tuple[Mutant, ...] = (
                 ),
             ),
         ),
-        (RATIOS, RETRACT_VISCOUS),
-        (MMS_CHNS, RETRACT),
+        (RATIOS,),
+        (RETRACT_AXI_VISCOUS, MMS_CHNS),
         catcher=BOUNDARY_INTEGRAL,
     ),
     # --- discretisation ----------------------------------------------------------------------

@@ -23,10 +23,12 @@ Checks, Q alone (``defect-annihilation``):
   r_c = ell_c: within a factor 2 (the arguments of the logarithm are defined only up to O(1)
   factors, so the estimate fixes the magnitude, not the digits);
 * converged in the mesh and in the time step: the annihilation time changes by less than 3 %
-  between 1 and 2 cells per ell_c, and by less than 1 % when the time tolerance is cut tenfold;
+  between 1 and 2 cells per ell_c, and by less than 1 % when the time tolerance is cut tenfold,
+  the tighter tolerance taking more steps (two runs on the same steps prove nothing: an error
+  estimate that no longer steers the step passed the former check with a change of exactly 0);
 * the energy law of the gradient flow (:mod:`lcverify.energy_budget`, on the finest run):
-  E = F_LdG + F_e never rises, and dE/dt + (1/Gamma) int |d_t Q|^2 closes within 2 % of the
-  dissipation for t > 0.1 t_ann (after the initial layer).
+  E = F_LdG + F_e never rises, and dE/dt + (1/Gamma) int |d_t Q|^2 closes within
+  ``PAIR_BUDGET_TOL`` = 1 % of the dissipation for t > 0.1 t_ann (after the initial layer).
 
 Backflow (``defect-annihilation-backflow``): the momentum balance with the nematic stress (21),
 Re = rho V ell_c / eta small. Checks: annihilation; the +1/2 faster than the -1/2
@@ -34,7 +36,7 @@ Re = rho V ell_c / eta small. Checks: annihilation; the +1/2 faster than the -1/
 PRL 95, 097802 (2005) report ratios up to about 2); the meeting point shifted from the midpoint
 towards the initial -1/2 position (x_meet < 0); converged in the mesh (annihilation time within
 5 % between 1 and 2 cells per ell_c); the energy law with flow, E = F_LdG + F_e + F_kin and
-dE/dt + Gamma int H:H + int 2 eta D:D within 2 % (the co-rotation and the nematic stress
+dE/dt + Gamma int H:H + int 2 eta D:D within 1 % (the co-rotation and the nematic stress
 exchange energy between order and flow, so this also checks that they are each other's adjoint).
 
 Cost at level 0 (2 cores): about 4 minutes without flow, 10 with backflow.
@@ -309,14 +311,17 @@ class DefectAnnihilation(Scene):
             ts = lad[lad.ladder == "time step"].iloc[0]
             same = mesh[mesh.cells_per_coherence == ts.cells_per_coherence].iloc[0]
             dt_change = abs(same.annihilation_time / ts.annihilation_time - 1.0)
+            # two runs on the same steps prove no convergence: the tighter tolerance must take more
+            refined = int(ts.steps) > int(same.steps)
             out.append(
                 self.verdict(
                     "annihilation time converged in the time step",
                     dt_change,
                     0.0,
                     DT_TOL,
-                    dt_change <= DT_TOL,
-                    f"rtol 1e-3: {same.annihilation_time:.5g}, rtol 1e-4: {ts.annihilation_time:.5g}",
+                    dt_change <= DT_TOL and refined,
+                    f"rtol 1e-3: {same.annihilation_time:.5g} ({int(same.steps)} steps), rtol 1e-4: "
+                    f"{ts.annihilation_time:.5g} ({int(ts.steps)} steps; must be more)",
                 )
             )
         return out
