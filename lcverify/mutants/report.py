@@ -82,6 +82,12 @@ def heat_map(matrix: Matrix, path: Path) -> Path:
     return path
 
 
+def _provenance(data: Path) -> list[str]:
+    """The runs the stored cells came from, as written by hand in data/mutants/PROVENANCE.md."""
+    path = data / "PROVENANCE.md"
+    return [path.read_text().strip(), ""] if path.exists() else []
+
+
 def write_page(matrix: Matrix, out: Path, command: str, wall_seconds: float) -> Path:
     """out/mutants.md, out/figures/mutants-matrix.png and out/data/mutants/{cells,mutants,checks}.csv."""
     from lcverify.report import markdown_table
@@ -112,8 +118,9 @@ def write_page(matrix: Matrix, out: Path, command: str, wall_seconds: float) -> 
     lines = [
         "# Kill matrix: what the suite catches",
         "",
-        f"Generated {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `{command}` "
-        f"({wall_seconds / 60:.1f} min wall, {cell_seconds / 60:.1f} min summed over the cells).",
+        f"Generated {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `{command}` ("
+        + (f"{wall_seconds / 60:.1f} min wall, " if wall_seconds > 1.0 else "")
+        + f"{len(matrix.records)} cells, {cell_seconds / 60:.1f} min summed over them).",
         "",
         "Each row is a planted error (`lcverify/mutants/catalogue.py`), applied at run time in a fresh",
         "process; each column a scene at its report settings. A mutant is killed by a scene when a",
@@ -122,6 +129,7 @@ def write_page(matrix: Matrix, out: Path, command: str, wall_seconds: float) -> 
         "scenes are every scene but `mms-*`: the manufactured sources share the model's formulas, so",
         "only the physical scenes can catch a wrong formula.",
         "",
+        *_provenance(data),
         f"![kill matrix](figures/{fig.name})",
         "",
         "## Counts",

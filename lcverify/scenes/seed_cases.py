@@ -624,7 +624,7 @@ def _crossing(obs) -> str:
 #: workers). Measured: every check passes, D / D_NN at t = 10 within 2 % of the default runs'
 #: (9.09, 7.59, 10.22, -3.64, 5.91, 5.92, -0.84 against 9.14, 7.53, 10.44, -3.64, 5.91, 5.91,
 #: -0.88), and the stored t = 40 runs cut at t = 16, 20, 24 or 30 give every check of Cases 1-6 and
-#: 8 the same verdict. Case 7's nearly-spherical drop (|b - a| = 0.0159 at t = 20, 0.0108 at
+#: 8 the same verdict. Case 7's nearly-spherical drop (|b - a| = 0.0155 at t = 20, 0.0108 at
 #: t = 30) is judged in the same window as the others: its shape check fails there (known failure).
 REPORT_T_END = 20.0
 REPORT_CELLS_PER_EPS = 1.5
@@ -657,7 +657,7 @@ def _known_failures(n: int) -> dict:
         )
     if n == 7:
         out[f"Fig. 3: steady drop nearly spherical (|b - a| < {SPHERICAL_TOL:g} R)"] = (
-            "measured at the report's t_end = 20: |b - a| = 0.0159 R, still relaxing (0.0108 R at "
+            "measured at the report's t_end = 20: |b - a| = 0.0155 R, still relaxing (0.0108 R at "
             "t = 30, within the bound only by t = 40, the window it was once given alone)"
         )
     return out
