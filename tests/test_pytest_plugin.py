@@ -39,7 +39,7 @@ def test_reference_by_entry_point_and_skips_for_missing_kinds(tmp_path):
     rc, out = _pytest(
         tmp_path, "--lcverify-solver=toy_implementation:make", "--lcverify-scenes=static-drop-*", "-rs"
     )
-    assert rc == 0 and "8 skipped" in out and "no solve_retraction" in out, out
+    assert rc == 0 and "10 skipped" in out and "no solve_retraction" in out, out  # 2 scenes x 5 checks
 
 
 def test_fixture_for_hand_written_tests(tmp_path):
