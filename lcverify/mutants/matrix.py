@@ -32,6 +32,7 @@ import pandas as pd
 from lcverify.errors import SettingError
 from lcverify.mutants import catalogue, select
 from lcverify.mutants.job import BASELINE, split_column
+from lcverify.sweep import THREAD_VARIABLES
 
 KILLED, CRASH, TIMEOUT, SURVIVED, BASELINE_ERROR = "killed", "crash", "timeout", "survived", "baseline error"
 KILLS = (KILLED, CRASH, TIMEOUT)
@@ -117,7 +118,7 @@ def _threads(jobs):
 
 def _start(cell: Cell, level, out: Path, jobs: int, timeout: float) -> _Running:
     env = dict(os.environ)
-    for v in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    for v in THREAD_VARIABLES:
         env[v] = _threads(jobs)
     env.pop("LCVERIFY_MUTANT", None)
     log = open(out / "logs" / f"{cell.stem}.log", "w")  # noqa: SIM115 - closed when the cell ends

@@ -135,14 +135,14 @@ def dissipation_of(f, system) -> dict:
     return out
 
 
-def nematic_chemical_potential(system, x) -> np.ndarray:
+def nematic_chemical_potential(system, x, fields=None) -> np.ndarray:
     """mu_nem = dF_nem/dphi, F_nem = int c(phi) (f_LdG + f_e) + f_a, as its L2 projection onto
     the space of phi: M mu_nem = int [c'(phi) (f_LdG + f_e) psi + (df_a / d grad phi) . grad psi].
 
     Eq. (10) keeps this part of the chemical potential out of mu; :func:`missing_power` is what
     that costs the energy law. c' by a central difference, df_a/d grad phi by complex steps
     (f_a is a polynomial in grad phi)."""
-    f, S = state_fields(system, x), system.S
+    f, S = fields or state_fields(system, x), system.S
     c, phi, g = system.c, f["phi"], f["grad_phi"]
     h = 1e-6
     dc = (
@@ -177,7 +177,7 @@ def missing_power(system, x) -> float:
     in the test space of phi). The nematic and anchoring Ericksen stresses already balance the
     advective part, as they do in the budgets that close."""
     f = state_fields(system, x)
-    mu_nem = system.S.table("phi").interpolate(nematic_chemical_potential(system, x))
+    mu_nem = system.S.table("phi").interpolate(nematic_chemical_potential(system, x, f))
     dot = mu_nem[1] * f["grad_mu"][0] + mu_nem[2] * f["grad_mu"][1]
     return float(-system.c.gamma * np.sum(dot * f["wdx"]))
 
