@@ -16,15 +16,23 @@ from pathlib import Path
 
 from lcverify import scenes
 from lcverify.errors import SettingError
+from lcverify.outdir import usable
+from lcverify.results_format import excerpt
 
 
 def _parse_sets(items: list[str]) -> dict[str, str]:
+    """--set NAME=VALUE items as {NAME: VALUE}; a NAME given twice is refused."""
     out = {}
     for item in items or []:
         if "=" not in item:
-            raise SettingError(f"--set expects NAME=VALUE, got {item!r}")
+            raise SettingError(f"--set expects NAME=VALUE, got {excerpt(item)}")
         key, value = item.split("=", 1)
-        out[key.strip()] = value.strip()
+        key = key.strip()
+        if key in out:
+            raise SettingError(
+                f"--set {excerpt(key)} is given twice ({excerpt(out[key])}, {excerpt(value.strip())})"
+            )
+        out[key] = value.strip()
     return out
 
 
@@ -35,10 +43,19 @@ def _progress(quiet: bool):
 
 
 def _run(args):
+    """Run the scene into --out (claimed first: usable, locked, not another run's), write its
+    files there, then remove the checkpoints of the finished run."""
+    from lcverify.outdir import claim, remove_checkpoints
+
     scene = scenes.get(args.scene)
     level = scene.check_level(scene.default_level if args.level is None else args.level)
     settings = scene.resolve(_parse_sets(args.set))
-    return scene, scene.run(level, settings, progress=_progress(args.quiet), workdir=args.out)
+    with claim(args.out, scene.name, level, settings, args.force, args.restart) as out:
+        run = scene.run(level, settings, progress=_progress(args.quiet), workdir=args.out)
+        if out is not None:
+            run.write(out)
+            remove_checkpoints(out)
+    return scene, run
 
 
 def cmd_list(args) -> int:
@@ -50,7 +67,7 @@ def cmd_list(args) -> int:
 
 def cmd_run(args) -> int:
     scene, run = _run(args)
-    out = run.write(args.out)
+    out = Path(args.out)
     print(
         f"{scene.name}: wrote {out / 'observables.csv'} and {out / 'run.json'} "
         f"({run.cost.wall_seconds:.2f} s)"
@@ -62,10 +79,27 @@ def _stored(args):
     """A scene and the run stored in --from DIR (another code's results, or an earlier run)."""
     from lcverify.runs import read_run
 
+    ignored = [
+        flag
+        for flag, given in (
+            ("--set", args.set),
+            ("--level", args.level is not None),
+            ("--out", args.out is not None),
+            ("--force", args.force),
+            ("--restart", args.restart),
+        )
+        if given
+    ]
+    if ignored:
+        raise SettingError(
+            f"--from judges stored results as they are: {', '.join(ignored)} cannot apply to them "
+            "(run the scene with them instead)"
+        )
     scene = scenes.get(args.scene)
     run = read_run(args.from_dir, scenes.names())
     if run.scene != scene.name:
         raise SettingError(f"{args.from_dir}/run.json: field 'scene' is {run.scene!r}, not {scene.name!r}")
+    scene.settings_of(run, f"{args.from_dir}/run.json")
     return scene, run
 
 
@@ -83,22 +117,18 @@ def _lacking(where, scene, run, exc) -> SettingError:
 
 def cmd_check(args) -> int:
     scene, run = _stored(args) if args.from_dir else _run(args)
-    if args.out and not args.from_dir:
-        run.write(args.out)
     try:
-        verdicts = scene.checks(run)
+        verdicts = scene.judge(run)
     except (KeyError, IndexError, AttributeError, TypeError) as exc:
         raise _lacking(args.from_dir or "the run", scene, run, exc) from None
+    except (ValueError, ArithmeticError) as exc:
+        raise SettingError(
+            f"{args.from_dir or 'the run'}: scene {scene.name!r} cannot judge these results: "
+            f"{type(exc).__name__}: {excerpt(str(exc), 160)}"
+        ) from None
     for v in verdicts:
         if args.json:
-            print(
-                json.dumps(
-                    {
-                        k: v.as_dict()[k]
-                        for k in ("scene", "check", "value", "reference", "tolerance", "passed", "sanity")
-                    }
-                )
-            )
+            print(json.dumps({**v.as_dict(), "known_failure": v.check in scene.known_failures}))
         else:
             mark = "PASS" if v.passed else ("FAIL (known)" if v.check in scene.known_failures else "FAIL")
             mark += " (sanity)" if v.sanity else ""
@@ -112,17 +142,42 @@ def cmd_check(args) -> int:
         for name, table in run.tables.items():
             print(f"\n{scene.name}: table {name}\n{markdown_table(table)}")
     failed = sum(not v.passed for v in verdicts)
+    known = sum(not v.passed and v.check in scene.known_failures for v in verdicts)
+    status = 0 if failed == 0 and verdicts else 1
+    if args.json:
+        summary = {"summary": True, "scene": scene.name, "level": run.level, "checks": len(verdicts)}
+        summary.update(passed=len(verdicts) - failed, failed=failed, known_failures=known, exit=status)
+        print(json.dumps(summary))
     print(
-        f"{scene.name}: {len(verdicts) - failed} passed, {failed} failed ({run.cost.wall_seconds:.2f} s)",
+        f"{scene.name}: {len(verdicts) - failed} passed, {failed} failed"
+        + (f" ({known} known)" if known else "")
+        + f" ({run.cost.wall_seconds:.2f} s)",
         file=sys.stderr,
     )
-    return 0 if failed == 0 and verdicts else 1
+    return status
+
+
+def cmd_mms_export(args) -> int:
+    from manufactured.export import export
+
+    usable(args.out)
+    for path in export(args.name, args.lang, args.out):
+        print(f"wrote {path}")
+    return 0
+
+
+def cmd_describe(args) -> int:
+    from lcverify.describe import describe
+
+    print(describe(args.scene), end="")
+    return 0
 
 
 def cmd_compare(args) -> int:
     from lcverify import compare as cmp
     from lcverify.report.tables import markdown_table
 
+    usable(args.out)
     c = cmp.compare(args.dirs, cmp.parse_tolerances(args.tolerance), args.from_time)
     md = cmp.write_outputs(args.out, c, figures=not args.no_figures)
     levels = sorted({r.level for r in c.runs})
@@ -136,11 +191,16 @@ def cmd_compare(args) -> int:
             print(json.dumps(d.as_dict()))
     else:
         print(markdown_table(cmp.difference_table(c.diffs)))
+    for line in c.uncovered:
+        print(f"FAIL  coverage: {line}", file=sys.stderr)
+    within = sum(d.within is True for d in c.diffs)
+    rows = c.coverage_table()
     print(
-        f"{c.scene.name}: {len(c.diffs) - len(c.beyond)} of {len(c.diffs)} within their bands; wrote {md}",
+        f"{c.scene.name}: {within} of {len(c.diffs)} within their bands; rows compared "
+        f"{int(rows['rows compared'].sum())} of {int(rows['rows expected'].sum())}; wrote {md}",
         file=sys.stderr,
     )
-    return 1 if c.beyond else 0
+    return 1 if c.failed else 0
 
 
 def cmd_sweep(args) -> int:
@@ -163,6 +223,7 @@ def cmd_report(args) -> int:
     from lcverify.report.pages import write_report
 
     names = args.scenes or scenes.quick_names()
+    usable(args.out)
     summary = write_report(
         args.out, names, level=args.level, progress=_progress(args.quiet), reuse=args.reuse, jobs=args.jobs
     )
@@ -218,21 +279,56 @@ def cmd_mutants(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="lcverify", description=__doc__.splitlines()[0])
+    from lcverify import __version__
+
+    p = argparse.ArgumentParser(prog="lcverify", description=__doc__.split("\n\n")[0], epilog=EXIT_CODES)
+    p.add_argument("--version", action="version", version=f"lcverify {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     sub.add_parser("list", help="the registered scenes").set_defaults(func=cmd_list)
+    d = sub.add_parser("describe", help="a scene's settings (defaults, ranges), checks and cost")
+    d.add_argument("scene", help="a scene name (lcverify list)")
+    d.set_defaults(func=cmd_describe)
+    mms = sub.add_parser("mms", help="manufactured solutions for other codes")
+    mms_sub = mms.add_subparsers(dest="mms_command", required=True)
+    ex = mms_sub.add_parser(
+        "export", help="a catalogue solution's fields and sources as code, with a table of values"
+    )
+    ex.add_argument("name", help="a catalogue entry (e.g. chns-planar, nematic-axi-time, poisson-planar)")
+    ex.add_argument("--lang", required=True, help="c, fortran, julia or python")
+    ex.add_argument("--out", required=True, help="directory for NAME.<ext>, NAME-values.csv and NAME.md")
+    ex.set_defaults(func=cmd_mms_export)
     for name, func, text in (
         ("run", cmd_run, "run a scene and write its files"),
         ("check", cmd_check, "run a scene and judge it"),
     ):
-        q = sub.add_parser(name, help=text)
-        q.add_argument("scene")
-        q.add_argument("--level", type=int, default=None)
-        q.add_argument("--set", action="append", metavar="NAME=VALUE", default=[])
-        q.add_argument("--out", required=(name == "run"))
-        q.add_argument("--quiet", action="store_true")
+        q = sub.add_parser(name, help=text, epilog=EXIT_CODES)
+        q.add_argument("scene", help="a scene name (lcverify list; lcverify describe SCENE for its settings)")
+        q.add_argument("--level", type=int, default=None, help="refinement level (default: the scene's own)")
+        q.add_argument(
+            "--set",
+            action="append",
+            metavar="NAME=VALUE",
+            default=[],
+            help="a setting of the scene (repeat for several; lcverify describe SCENE lists them)",
+        )
+        q.add_argument(
+            "--out",
+            required=(name == "run"),
+            help="results directory: run.json, observables.csv, tables/ (and the checkpoints of a long run)",
+        )
+        q.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+        q.add_argument(
+            "--force", action="store_true", help="replace results of another scene or setting in --out"
+        )
+        q.add_argument(
+            "--restart", action="store_true", help="remove the checkpoints in --out first: start over"
+        )
         if name == "check":
-            q.add_argument("--json", action="store_true")
+            q.add_argument(
+                "--json",
+                action="store_true",
+                help="one JSON object per verdict (with detail and known_failure), then a summary line",
+            )
             q.add_argument("--tables", action="store_true", help="also print the tables the checks judged")
             q.add_argument(
                 "--from",
@@ -320,12 +416,38 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+EXIT_CODES = (
+    "exit status: 0 every check passed, 1 a check failed, 2 bad input (one line names it), 3 internal error"
+)
+
+
 def main(argv=None) -> int:
+    """The command line; exit status 0 pass, 1 fail, 2 bad input, 3 internal error (argparse's
+    own usage errors are 2 as well)."""
     args = build_parser().parse_args(argv)
+    try:
+        return _dispatch(args)
+    except Exception as exc:  # a bug, not the input: say so, keep the traceback on request
+        import os
+
+        if os.environ.get("LCVERIFY_TRACEBACK"):
+            raise
+        print(
+            f"lcverify: internal error: {type(exc).__name__}: {excerpt(str(exc), 200)} "
+            "(set LCVERIFY_TRACEBACK=1 for the traceback)",
+            file=sys.stderr,
+        )
+        return 3
+
+
+def _dispatch(args) -> int:
     try:
         return args.func(args)
     except (SettingError, ValueError) as exc:
         print(f"lcverify: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a file the command was told to write or read, refused by the system
+        print(f"lcverify: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return 2
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import fnmatch
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -104,6 +104,16 @@ class Aligned:
     labels: list[str]
     values: dict[str, list[np.ndarray]]
     raw: list[pd.DataFrame]
+    #: per later run: (rows of the first run it covers, rows of the first run to cover)
+    coverage: dict[str, tuple[int, int]] = field(default_factory=dict)
+
+    def short(self) -> list[str]:
+        """One line per later run that does not cover every row of the first one."""
+        return [
+            f"{self.table}: {d} covers {got} of the {want} rows of the first run"
+            for d, (got, want) in self.coverage.items()
+            if got < want or want == 0
+        ]
 
 
 def parse_tolerances(items: list[str]) -> list[tuple[str, Band]]:
@@ -143,6 +153,8 @@ def load(dirs: list[str]) -> tuple[scenes.Scene, list[Run]]:
     if len(dirs) < 2:
         raise SettingError(f"compare needs two or more result directories, got {len(dirs)}")
     runs = [read_run(d, scenes.names()) for d in dirs]
+    for d, run in zip(dirs, runs):
+        scenes.get(run.scene).settings_of(run, f"{d}/run.json")
     for d, run in zip(dirs[1:], runs[1:]):
         if run.scene != runs[0].scene:
             raise refuse(
@@ -200,7 +212,14 @@ def align_series(name, dirs, obs, filename, t_from=None) -> Aligned:
     t = np.unique(np.concatenate([o.t.to_numpy(float) for o in obs]))
     t = t[(t >= lo) & (t <= hi)]
     values = {c: [np.interp(t, o.t.to_numpy(float), o[c].to_numpy(float)) for o in obs] for c in columns}
-    return Aligned(name, t, [f"t = {v:.4g}" for v in t], values, obs)
+    first = obs[0].t.to_numpy(float)
+    if t_from is not None:
+        first = first[first >= t_from]
+    coverage = {
+        d: (int(((first >= o.t.iloc[0]) & (first <= o.t.iloc[-1])).sum()), len(first))
+        for d, o in zip(dirs[1:], obs[1:])
+    }
+    return Aligned(name, t, [f"t = {v:.4g}" for v in t], values, obs, coverage)
 
 
 def _keys(scene, name: str, table: pd.DataFrame) -> list[str]:
@@ -236,8 +255,10 @@ def align_table(scene, name: str, dirs, runs) -> Aligned:
     _require(dirs, tables, keys + columns, f"tables/{name}.csv")
     on = [*keys, "_occurrence"]
     merged = _keyed(tables[0], keys)[on + columns].rename(columns={c: f"{c}#0" for c in columns})
-    for k, table in enumerate(tables[1:], 1):
+    coverage = {}
+    for k, (d, table) in enumerate(zip(dirs[1:], tables[1:]), 1):
         other = _keyed(table, keys)[on + columns].rename(columns={c: f"{c}#{k}" for c in columns})
+        coverage[d] = (len(_keyed(tables[0], keys)[on].merge(other[on], on=on, how="inner")), len(tables[0]))
         merged = merged.merge(other, on=on, how="inner")
     numeric_keys = {k for k in keys if pd.api.types.is_numeric_dtype(tables[0][k])}
     labels = [
@@ -245,7 +266,7 @@ def align_table(scene, name: str, dirs, runs) -> Aligned:
         for row in merged[keys].values
     ]
     values = {c: [merged[f"{c}#{k}"].to_numpy(float) for k in range(len(runs))] for c in columns}
-    return Aligned(name, np.arange(len(merged), dtype=float), labels, values, tables)
+    return Aligned(name, np.arange(len(merged), dtype=float), labels, values, tables, coverage)
 
 
 def differences(aligned: Aligned, dirs, bands) -> list[Difference]:
@@ -295,6 +316,25 @@ class Comparison:
     @property
     def beyond(self) -> list[Difference]:
         return [d for d in self.diffs if d.within is False]
+
+    @property
+    def uncovered(self) -> list[str]:
+        """The tables where a later run lacks rows (times, rungs, cases) of the first run: a
+        band judged on part of the rows is no verdict on the rest, so these fail the comparison."""
+        return [line for a in self.aligned for line in a.short()]
+
+    @property
+    def failed(self) -> bool:
+        return bool(self.beyond or self.uncovered or any(d.within is None for d in self.diffs))
+
+    def coverage_table(self) -> pd.DataFrame:
+        return pd.DataFrame(
+            [
+                {"table": a.table, "run": d, "rows compared": got, "rows expected": want}
+                for a in self.aligned
+                for d, (got, want) in a.coverage.items()
+            ]
+        )
 
 
 def compare(dirs: list[str], tolerances=(), t_from: float | None = None) -> Comparison:
@@ -369,6 +409,10 @@ def write_outputs(out_dir, c: Comparison, figures: bool = True) -> Path:
             else "\n"
         ),
         markdown_table(difference_table(c.diffs)) + "\n",
+        "## Coverage\n",
+        "Rows of the first run that each later run covers (times inside its time range; table rows "
+        "matched on their keys). A comparison fails where one is short.\n",
+        markdown_table(c.coverage_table()) + "\n",
     ]
     for a in c.aligned if figures else []:
         for column in a.values:

@@ -365,3 +365,17 @@ def gci(h_or_cells, values, dim: int | None = None, safety_factor: float = 1.25)
         gci32=float(gci32),
         asymptotic_ratio=float(gci32 / (rp21 * gci21)),
     )
+
+
+def missing_rungs(table: pd.DataFrame, rungs: dict[str, int], judged) -> list[str]:
+    """What a convergence table lacks: for each case (``rungs``: case -> rungs the scene runs)
+    and each judged (field, norm), fewer rows than the scene's ladder has; one line each.
+    A ladder cut short still yields an order from its last pair, of coarser rungs than the
+    scene judges, so the count is checked, not only the presence."""
+    out = []
+    for case, n in rungs.items():
+        for field, norm in judged:
+            have = int(((table["case"] == case) & (table["field"] == field) & (table["norm"] == norm)).sum())
+            if have < n:
+                out.append(f"table 'convergence': case {case!r}, {field} {norm}: {have} of {n} rungs")
+    return out

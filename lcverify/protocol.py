@@ -15,21 +15,60 @@ from dataclasses import dataclass
 from lcverify.errors import SettingError
 
 
-def load(path) -> Callable:
-    """The object at ``package.module:attribute`` (a callable passes through unchanged)."""
+def load(path, kind: str | None = None) -> Callable:
+    """The solver named by ``path``; one way of naming serves the command line, the pytest
+    plugin and ``--set solver=``:
+
+    - a callable passes through (an implementation object: its ``solve_<kind>``);
+    - ``package.module:attribute``: the attribute if it solves (takes the problem); an
+      implementation object or class with ``solve_<kind>``: that method; a factory (a callable
+      with no required argument): its product's ``solve_<kind>``;
+    - a name without ':': the entry point of that name in ``lcverify.solvers`` (``reference``).
+    """
+    if not callable(path) and ":" not in str(path) and kind is not None:
+        return _solver_of(implementation(path), kind, path)
     if callable(path):
-        return path
-    module_name, _, attr = path.partition(":")
+        return _solver_of(path, kind, path) if kind and hasattr(path, f"solve_{kind}") else path
+    module_name, _, attr = str(path).partition(":")
     if not module_name or not attr:
-        raise SettingError(f"implementation {path!r}: expected 'package.module:callable'")
+        raise SettingError(
+            f"implementation {path!r}: expected 'package.module:callable' or an entry-point name"
+        )
     try:
         module = importlib.import_module(module_name)
     except ImportError as exc:
         raise SettingError(f"implementation {path!r}: cannot import {module_name!r} ({exc})") from None
     try:
-        return getattr(module, attr)
+        obj = getattr(module, attr)
     except AttributeError:
         raise SettingError(f"implementation {path!r}: {module_name!r} has no {attr!r}") from None
+    if kind is None:
+        return obj
+    if hasattr(obj, f"solve_{kind}") or isinstance(obj, type):
+        return _solver_of(obj() if isinstance(obj, type) else obj, kind, path)
+    if _is_factory(obj):
+        return _solver_of(obj(), kind, path)
+    return obj
+
+
+def _is_factory(obj) -> bool:
+    """A callable that takes no required argument (a solver takes the problem)."""
+    import inspect
+
+    try:
+        params = inspect.signature(obj).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    return not any(
+        p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) for p in params
+    )
+
+
+def _solver_of(impl, kind: str, spec) -> Callable:
+    solve = solver_for(impl, kind)
+    if solve is None:
+        raise SettingError(f"implementation {spec!r} has no solve_{kind}: it cannot run this scene")
+    return solve
 
 
 def implementation(spec) -> object:

@@ -16,6 +16,7 @@ import csv
 import io
 import json
 import math
+import os
 import re
 import stat
 from pathlib import Path
@@ -24,6 +25,17 @@ import numpy as np
 import pandas as pd
 
 MAX_BYTES = 64 * 2**20
+#: bounds that keep the cost of reading a hostile file linear and small
+MAX_COLUMNS = 4096
+MAX_ROWS = 1_000_000
+MAX_NAME = 200
+MAX_JSON_DEPTH = 32
+#: the longest excerpt of a file's content a message may carry (escaped with repr)
+EXCERPT = 80
+#: a number in a results file: ASCII decimal digits only (no '1_0', no other scripts' digits)
+NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
+#: the largest integer a count may hold (int64)
+MAX_INT = 2**63 - 1
 FORMAT = "lcverify-results/1"
 #: the only unit system the suite's scenes are written in: lengths in R (the drop radius),
 #: time in eta_host R / sigma, stresses in sigma / R (each scene's docstring gives its scales)
@@ -44,6 +56,13 @@ def unreadable(path, where: str, why: str) -> ResultsError:
     return refuse(path, f"cannot read: {where}", why)
 
 
+def excerpt(value, limit: int = EXCERPT) -> str:
+    """``value`` as an escaped, quoted excerpt of at most ``limit`` characters (file content in
+    a message is never echoed longer, nor unescaped)."""
+    text = repr(value if isinstance(value, str) else str(value))
+    return text if len(text) <= limit else text[: limit - 4] + "...'"
+
+
 def refuse(path, where: str | None, why: str) -> ResultsError:
     """'PATH: WHERE: WHY' on one line, whatever the parts held (``where`` None: 'PATH: WHY')."""
     text = f"{path}: {why}" if where is None else f"{path}: {where}: {why}"
@@ -51,11 +70,21 @@ def refuse(path, where: str | None, why: str) -> ResultsError:
 
 
 # --- bytes and text ----------------------------------------------------------------------------
-def check_file(path: str | Path) -> int:
-    """The size of ``path``, refused unless it is a regular file of at most MAX_BYTES."""
+def check_file(path: str | Path, root: str | Path | None = None) -> int:
+    """The size of ``path``, refused unless it is a regular file of at most MAX_BYTES that is
+    not a symbolic link, nor reached through one below ``root`` (the results directory): a link
+    could point out of the directory, and its target's content would be read."""
     path = Path(path)
+    for part in _below(path, root):
+        try:
+            if stat.S_ISLNK(os.lstat(part).st_mode):
+                raise unreadable(
+                    path, "whole file", f"{part} is a symbolic link; results are read from regular files only"
+                )
+        except FileNotFoundError:
+            break
     try:
-        st = path.stat()
+        st = os.lstat(path)
     except OSError as exc:
         raise unreadable(path, "whole file", str(exc.strerror or exc)) from None
     if not stat.S_ISREG(st.st_mode):
@@ -67,15 +96,34 @@ def check_file(path: str | Path) -> int:
     return st.st_size
 
 
-def read_bytes(path: str | Path) -> bytes:
-    """The bytes of a regular file of at most MAX_BYTES, refused by its size before reading."""
+def _below(path: Path, root) -> list[Path]:
+    """The components of ``path`` strictly below ``root`` (its folders, then itself)."""
+    if root is None:
+        return [path]
+    root = Path(root)
+    try:
+        rel = path.relative_to(root)
+    except ValueError:
+        return [path]
+    return [root.joinpath(*rel.parts[: k + 1]) for k in range(len(rel.parts))]
+
+
+def read_bytes(path: str | Path, root: str | Path | None = None) -> bytes:
+    """The bytes of a regular file of at most MAX_BYTES, refused by its size before reading
+    (and, with ``root``, refused when it or a folder below ``root`` is a symbolic link)."""
     path = Path(path)
-    check_file(path)
-    with open(path, "rb") as fh:
+    check_file(path, root)
+    with open(path, "rb", opener=_no_follow) as fh:
         data = fh.read(MAX_BYTES + 1)
     if len(data) > MAX_BYTES:
         raise unreadable(path, "whole file", f"grew above the {MAX_BYTES >> 20} MiB cap while read")
     return data
+
+
+def _no_follow(path, flags):
+    """open() that refuses a symbolic link at the last component (a link swapped in after the
+    check)."""
+    return os.open(path, flags | getattr(os, "O_NOFOLLOW", 0))
 
 
 def _text(path: Path, data: bytes, locate) -> str:
@@ -134,10 +182,32 @@ def _has_nonfinite(v) -> bool:
     return isinstance(v, list) and any(map(_has_nonfinite, v))
 
 
-def read_json(path: str | Path) -> dict:
+def _json_depth(text: str) -> int:
+    """The deepest nesting of brackets outside strings, in one pass."""
+    depth = deepest = 0
+    in_string = escaped = False
+    for c in text:
+        if in_string:
+            if escaped:
+                escaped = False
+            elif c == "\\":
+                escaped = True
+            elif c == '"':
+                in_string = False
+        elif c == '"':
+            in_string = True
+        elif c in "{[":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c in "}]":
+            depth -= 1
+    return deepest
+
+
+def read_json(path: str | Path, root: str | Path | None = None) -> dict:
     """A JSON object from ``path``; NaN/Infinity, repeated keys and deep nesting are refused."""
     path = Path(path)
-    text = _text(path, read_bytes(path), _json_field_at)
+    text = _text(path, read_bytes(path, root), _json_field_at)
 
     def pairs(items):
         seen = {}
@@ -149,6 +219,9 @@ def read_json(path: str | Path) -> dict:
             seen[key] = value
         return seen
 
+    depth = _json_depth(text)
+    if depth > MAX_JSON_DEPTH:
+        raise unreadable(path, "whole file", f"JSON nested {depth} deep, above the bound of {MAX_JSON_DEPTH}")
     try:
         obj = json.loads(text, parse_constant=_NonFinite, object_pairs_hook=pairs)
     except json.JSONDecodeError as exc:
@@ -178,10 +251,35 @@ def _csv_field_at(prefix: str) -> str:
 
 
 def _number(cell: str) -> float | None:
-    try:
-        return float(cell)
-    except ValueError:
+    """The value of an ASCII decimal number (NUMBER), or None for anything else: text, '1_0',
+    digits of other scripts, 'nan', 'inf' (which float() would all accept)."""
+    if len(cell) > 64 or not NUMBER.fullmatch(cell):
         return None
+    return float(cell)
+
+
+def _refuse_lenient_number(path, name, line, cell: str) -> None:
+    """Refuse a cell Python would read as a number but NUMBER does not: 'nan', 'inf', '1_0',
+    full-width or Arabic-Indic digits. Such a cell is neither a number here nor plain text."""
+    try:
+        value = float(cell)
+    except ValueError:
+        return
+    why = "is not a finite number" if not math.isfinite(value) else "is not an ASCII decimal number"
+    raise refuse(path, f"column {excerpt(name)}, line {line}", f"{excerpt(cell)} {why}")
+
+
+def _name_fault(name: str) -> str | None:
+    """Why a column name is refused, or None: empty, longer than MAX_NAME, or holding control
+    characters (a NUL byte, a newline) or characters outside printable ASCII and letters."""
+    if not name:
+        return "has no name"
+    if len(name) > MAX_NAME:
+        return f"is {len(name)} characters long, above {MAX_NAME}"
+    bad = next((c for c in name if not c.isprintable()), None)
+    if bad is not None:
+        return f"holds the control character {bad!r}"
+    return None
 
 
 def _column(name: str, cells: list) -> pd.Series:
@@ -191,20 +289,20 @@ def _column(name: str, cells: list) -> pd.Series:
         return pd.Series([c == "True" for c in cells], name=name, dtype=bool)
     numbers = [_number(c) for c in present]
     if present and all(n is not None for n in numbers):
-        if len(present) == len(cells) and all(re.fullmatch(r"[+-]?\d{1,18}", c) for c in present):
+        if len(present) == len(cells) and all(re.fullmatch(r"[+-]?\d{1,18}", c, re.ASCII) for c in present):
             return pd.Series([int(c) for c in cells], name=name, dtype="int64")
         return pd.Series([np.nan if c is None else float(c) for c in cells], name=name, dtype=float)
     return pd.Series([np.nan if c is None else c for c in cells], name=name)  # text: pandas' own dtype
 
 
-def read_csv(path: str | Path, numeric: bool = False) -> pd.DataFrame:
+def read_csv(path: str | Path, numeric: bool = False, root: str | Path | None = None) -> pd.DataFrame:
     """A table from ``path``; with ``numeric`` every cell must be a finite number (observables).
 
     Refused: repeated or empty column names, rows with more or fewer fields than the header
     (a truncated file), NaN/Inf written out, a table without rows.
     """
     path = Path(path)
-    text = _text(path, read_bytes(path), _csv_field_at)
+    text = _text(path, read_bytes(path, root), _csv_field_at)
     reader = csv.reader(io.StringIO(text, newline=""), strict=True)
     try:
         rows = [(reader.line_num, row) for row in reader if row]
@@ -213,13 +311,20 @@ def read_csv(path: str | Path, numeric: bool = False) -> pd.DataFrame:
     if not rows:
         raise unreadable(path, "whole file", "the file is empty")
     header = [h.strip() for h in rows[0][1]]
+    if len(header) > MAX_COLUMNS:
+        raise refuse(path, "line 1", f"{len(header)} columns, above the bound of {MAX_COLUMNS}")
+    if len(rows) - 1 > MAX_ROWS:
+        raise refuse(path, "whole file", f"{len(rows) - 1} rows, above the bound of {MAX_ROWS}")
+    first: dict[str, int] = {}
     for k, name in enumerate(header):
-        if not name:
-            raise refuse(path, f"column #{k + 1}", "has no name")
-        if name in header[:k]:
+        fault = _name_fault(name)
+        if fault:
+            raise refuse(path, f"column #{k + 1}", fault)
+        if name in first:
             raise refuse(
-                path, f"column {name!r}", f"appears twice (columns {header.index(name) + 1} and {k + 1})"
+                path, f"column {excerpt(name)}", f"appears twice (columns {first[name] + 1} and {k + 1})"
             )
+        first[name] = k
     if len(rows) == 1:
         raise refuse(path, "whole file", "the table has no rows")
     cells = {name: [] for name in header}
@@ -236,21 +341,27 @@ def read_csv(path: str | Path, numeric: bool = False) -> pd.DataFrame:
         for name, raw in zip(header, row):
             cell = raw.strip()
             value = _number(cell) if cell else None
+            if value is None and cell:
+                _refuse_lenient_number(path, name, line, cell)
             if value is not None and not math.isfinite(value):
-                raise refuse(path, f"column {name!r}, line {line}", f"{cell!r} is not a finite number")
-            if numeric and value is None:
-                why = "is empty" if not cell else f"{cell[:40]!r} is not a number"
                 raise refuse(
-                    path, f"column {name!r}, line {line}", f"{why}; every observable is a finite number"
+                    path, f"column {excerpt(name)}, line {line}", f"{excerpt(cell)} is not a finite number"
+                )
+            if numeric and value is None:
+                why = "is empty" if not cell else f"{excerpt(cell)} is not a number"
+                raise refuse(
+                    path,
+                    f"column {excerpt(name)}, line {line}",
+                    f"{why}; every observable is a finite number",
                 )
             cells[name].append(cell if cell else None)
     return pd.DataFrame({name: _column(name, values) for name, values in cells.items()})
 
 
-def read_observables(path: str | Path) -> pd.DataFrame:
+def read_observables(path: str | Path, root: str | Path | None = None) -> pd.DataFrame:
     """observables.csv: finite numbers, a column 't' that increases strictly."""
     path = Path(path)
-    table = read_csv(path, numeric=True)
+    table = read_csv(path, numeric=True, root=root)
     if "t" not in table.columns:
         raise refuse(path, None, "missing column 't' (the output times)")
     t = table["t"].to_numpy(float)
@@ -307,8 +418,26 @@ def validate_meta(path: str | Path, meta: dict, scene_names=None) -> dict:
     if not isinstance(names, list) or not all(isinstance(n, str) and n.isidentifier() for n in names):
         raise refuse(path, None, "field 'tables' must list plain table names")
     snapshots = [_snapshot(path, k, s) for k, s in enumerate(meta.get("snapshots", []) or [])]
-    checked = {"units": units, "cost": cost, "code": code, "provenance": prov, "tables": names}
+    files = _manifest(path, meta.get("files", {}))
+    checked = {
+        "units": units,
+        "cost": cost,
+        "code": code,
+        "provenance": prov,
+        "tables": names,
+        "files": files,
+    }
     return {**meta, **checked, "snapshots": snapshots}
+
+
+def is_finite_number(v) -> bool:
+    """A JSON number a count or a time may hold: a finite float, or an int within int64 (an
+    integer of 400 digits would overflow float conversions downstream)."""
+    if isinstance(v, bool):
+        return False
+    if isinstance(v, int):
+        return abs(v) <= MAX_INT
+    return isinstance(v, float) and math.isfinite(v)
 
 
 def _cost(path, cost) -> dict:
@@ -316,11 +445,49 @@ def _cost(path, cost) -> dict:
         raise refuse(path, None, f"field 'cost' must be an object, got {cost!r:.60}")
     for key in COST_NUMBERS:
         v = cost.get(key, 0)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+        if not is_finite_number(v) or v < 0:
             raise refuse(path, f"field 'cost.{key}'", f"{v!r:.60} is not a non-negative number")
     if not isinstance(cost.get("linear_solver", ""), str):
         raise refuse(path, "field 'cost.linear_solver'", "must be a string")
     return cost
+
+
+def _manifest(path, files) -> dict:
+    """run.json's optional ``files``: {relative path: SHA-256 hex digest}."""
+    if not isinstance(files, dict):
+        raise refuse(path, "field 'files'", "must be an object {relative path: SHA-256 hex digest}")
+    for rel, digest in files.items():
+        parts = Path(rel).parts
+        if Path(rel).is_absolute() or ".." in parts or not parts:
+            raise refuse(path, f"field 'files.{excerpt(rel)}'", "must be a relative path inside the folder")
+        if not isinstance(digest, str) or not re.fullmatch(r"[0-9a-f]{64}", digest):
+            raise refuse(path, f"field 'files.{excerpt(rel)}'", "must be a SHA-256 hex digest")
+    return files
+
+
+def verify_manifest(run_dir: str | Path, meta: dict) -> None:
+    """Every file run.json lists under ``files`` has the checksum recorded there, and the
+    observables and tables are among them (when ``files`` is given at all): a directory that
+    mixes the files of two runs is refused."""
+    import hashlib
+
+    run_dir = Path(run_dir)
+    files = meta.get("files") or {}
+    if not files:
+        return
+    needed = ["observables.csv", *(f"tables/{name}.csv" for name in meta.get("tables", []))]
+    for rel in needed:
+        if rel not in files:
+            raise refuse(run_dir / "run.json", "field 'files'", f"does not list {rel}, which the run reads")
+    for rel, digest in files.items():
+        data = read_bytes(run_dir / rel, root=run_dir)
+        if hashlib.sha256(data).hexdigest() != digest:
+            raise refuse(
+                run_dir / rel,
+                "whole file",
+                "does not match the SHA-256 that run.json records: the folder mixes the files of "
+                "two runs (rerun into an empty folder)",
+            )
 
 
 def _snapshot(path, k, entry) -> dict:
@@ -328,7 +495,7 @@ def _snapshot(path, k, entry) -> dict:
     if not isinstance(entry, dict) or not isinstance(entry.get("file"), str):
         raise refuse(path, where, 'expected {"t": number, "file": "fields/NAME.vtu"}')
     t = entry.get("t")
-    if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t):
+    if not is_finite_number(t):
         raise refuse(path, f"{where}.t", f"{t!r:.60} is not a finite time")
     rel = Path(entry["file"])
     if rel.is_absolute() or ".." in rel.parts or rel.suffix.lower() not in SNAPSHOT_SUFFIXES:

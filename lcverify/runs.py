@@ -10,6 +10,7 @@ reading it, as hostile input: :mod:`lcverify.results_format`.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -64,14 +65,30 @@ class Run:
     fields: dict = field(default_factory=dict, repr=False, compare=False)
 
     def write(self, out_dir: str | Path) -> Path:
+        """Write the files into ``out_dir``; run.json goes first out and last in.
+
+        The run.json of an earlier run is removed before anything else is written and the new
+        one, written last, lists every file with its SHA-256 (``files``), so a directory that
+        a crash or a second writer left half-written holds no run.json, or one whose
+        checksums do not match: :func:`read_run` refuses both. Tables of an earlier run that
+        this one does not have are removed.
+        """
         out = Path(out_dir)
         (out / "tables").mkdir(parents=True, exist_ok=True)
+        (out / "run.json").unlink(missing_ok=True)
         for name, (t, mesh) in self.fields.items():
             self.snapshots.append({"t": float(t), "file": write_field(out, name, mesh)})
         self.fields = {}
-        atomic_write(out / "observables.csv", self.observables.to_csv(index=False))
+        files = {
+            "observables.csv": atomic_write(out / "observables.csv", self.observables.to_csv(index=False))
+        }
         for name, table in self.tables.items():
-            atomic_write(out / "tables" / f"{name}.csv", table.to_csv(index=False))
+            files[f"tables/{name}.csv"] = atomic_write(
+                out / "tables" / f"{name}.csv", table.to_csv(index=False)
+            )
+        for stale in (out / "tables").glob("*.csv"):
+            if f"tables/{stale.name}" not in files:
+                stale.unlink()
         prov = self.provenance or provenance()
         meta = {
             "format": rf.FORMAT,
@@ -86,6 +103,7 @@ class Run:
         }
         if self.snapshots:
             meta["snapshots"] = _jsonable(self.snapshots)
+        meta["files"] = files
         atomic_write(out / "run.json", json.dumps(meta, indent=2, sort_keys=True) + "\n")
         return out
 
@@ -108,12 +126,15 @@ def read_run(run_dir: str | Path, scene_names=None) -> Run:
     :class:`~lcverify.results_format.ResultsError` (a ValueError) naming the file and the field.
     """
     d = Path(run_dir)
-    meta = rf.validate_meta(d / "run.json", rf.read_json(d / "run.json"), scene_names)
+    if not (d / "run.json").exists() and (d / "observables.csv").exists():
+        raise rf.refuse(d / "run.json", None, "missing: the run did not finish writing (or is another's)")
+    meta = rf.validate_meta(d / "run.json", rf.read_json(d / "run.json", root=d), scene_names)
+    rf.verify_manifest(d, meta)
     known = {k: v for k, v in meta["cost"].items() if k in Cost.__dataclass_fields__}
-    tables = {name: rf.read_csv(d / "tables" / f"{name}.csv") for name in meta["tables"]}
-    observables = rf.read_observables(d / "observables.csv")
+    tables = {name: rf.read_csv(d / "tables" / f"{name}.csv", root=d) for name in meta["tables"]}
+    observables = rf.read_observables(d / "observables.csv", root=d)
     for entry in meta["snapshots"]:
-        rf.check_file(d / entry["file"])
+        rf.check_file(d / entry["file"], root=d)
     return Run(
         meta["scene"],
         meta["level"],
@@ -237,13 +258,17 @@ def _jsonable(obj):
     return obj
 
 
-def atomic_write(path: Path, text: str) -> None:
-    """Write ``text`` to a temporary name beside ``path``, then rename it over ``path``."""
+def atomic_write(path: Path, text: str) -> str:
+    """Write ``text`` to a temporary name beside ``path`` (mode 0644), then rename it over
+    ``path``; the SHA-256 of the bytes written."""
+    data = text.encode("utf-8")
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
+        os.fchmod(fd, 0o644)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
         os.replace(tmp, path)
+        return hashlib.sha256(data).hexdigest()
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)

@@ -24,6 +24,7 @@ import pandas as pd
 
 from lcverify import scenes
 from lcverify.errors import SettingError
+from lcverify.outdir import locked
 from lcverify.pool import worker_pool
 
 
@@ -75,7 +76,7 @@ def points(scene, grid: dict[str, list[str]]) -> list[tuple[str, dict]]:
 
 def row(scene, run, overrides: dict, status: str, folder: str) -> dict:
     """One sweep.csv row: settings, status, verdicts, headline observables, wall seconds."""
-    verdicts = scene.checks(run)
+    verdicts = scene.judge(run)
     failed = [v.check for v in verdicts if not v.passed]
     last = run.observables.iloc[-1]
     headline = getattr(scene, "headline_observables", None) or [c for c in run.observables if c != "t"]
@@ -96,9 +97,12 @@ def row(scene, run, overrides: dict, status: str, folder: str) -> dict:
 def run_point(scene_name: str, level: int, overrides: dict, out_dir: str, folder: str) -> dict:
     """Worker: run one point, write its Run to out_dir/folder, return its row."""
     scene = scenes.get(scene_name)
+    from lcverify.outdir import remove_checkpoints
+
     where = str(Path(out_dir) / folder)
     run = scene.run(level, scene.resolve(overrides), progress=None, workdir=where)
     run.write(where)
+    remove_checkpoints(where)
     return row(scene, run, overrides, "ran", folder)
 
 
@@ -127,8 +131,11 @@ def sweep(scene_name: str, grid, level=None, workers=None, out_dir="sweep-out", 
     if not isinstance(workers, int) or workers < 1:
         raise SettingError(f"--workers = {workers!r}: must be at least 1")
     todo = points(scene, grid)  # everything validated before a worker starts
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    with locked(out_dir) as out:  # usable, and no second sweep writing into it
+        return _sweep(scene, level, workers, todo, out, say)
+
+
+def _sweep(scene, level, workers, todo, out, say):
     rows: dict[str, dict] = {}
     pending = []
     for folder, overrides in todo:

@@ -96,11 +96,32 @@ def test_cli_check_json_lines_and_exit_code():
         timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
-    lines = [json.loads(line) for line in proc.stdout.splitlines()]
+    *lines, summary = [json.loads(line) for line in proc.stdout.splitlines()]
     assert len(lines) == 12
+    fields = {
+        "scene",
+        "check",
+        "value",
+        "reference",
+        "tolerance",
+        "passed",
+        "sanity",
+        "detail",
+        "known_failure",
+    }
     for obj in lines:
-        assert set(obj) == {"scene", "check", "value", "reference", "tolerance", "passed", "sanity"}
-        assert obj["passed"] is True
+        assert set(obj) == fields
+        assert obj["passed"] is True and obj["known_failure"] is False
+    assert summary == {
+        "summary": True,
+        "scene": "anchoring-mappings",
+        "level": 0,
+        "checks": 12,
+        "passed": 12,
+        "failed": 0,
+        "known_failures": 0,
+        "exit": 0,
+    }
 
 
 @pytest.mark.parametrize(

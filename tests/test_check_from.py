@@ -16,16 +16,15 @@ def stored(tmp_path_factory):
 
 
 def _copy(src, dst):
-    import shutil
+    from results_dirs import hand_written_copy
 
-    shutil.copytree(src, dst)
-    return dst
+    return hand_written_copy(src, dst)
 
 
 def test_stored_results_pass(stored, capsys):
     assert main(["check", "anchoring-mappings", "--from", str(stored), "--json", "--quiet"]) == 0
-    lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
-    assert len(lines) == 12 and all(obj["passed"] for obj in lines)
+    *lines, summary = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert len(lines) == 12 and all(obj["passed"] for obj in lines) and summary["passed"] == 12
 
 
 def test_altered_results_fail_for_the_right_reason(stored, tmp_path, capsys):
@@ -34,7 +33,9 @@ def test_altered_results_fail_for_the_right_reason(stored, tmp_path, capsys):
     obs["sigma_quadrature"] *= 1.001  # a code whose surface tension is 0.1 % off
     obs.to_csv(d / "observables.csv", index=False)
     assert main(["check", "anchoring-mappings", "--from", str(d), "--json", "--quiet"]) == 1
-    verdicts = {o["check"]: o["passed"] for o in map(json.loads, capsys.readouterr().out.splitlines())}
+    verdicts = {
+        o["check"]: o["passed"] for o in map(json.loads, capsys.readouterr().out.splitlines()) if "check" in o
+    }
     assert verdicts["sigma by quadrature (eq. 23)"] is False
     assert sum(not ok for ok in verdicts.values()) == 1
 

@@ -1,11 +1,11 @@
 """`lcverify compare`: runs of one scene side by side, judged by tolerance bands."""
 
 import json
-import shutil
 
 import numpy as np
 import pandas as pd
 import pytest
+from results_dirs import hand_written_copy
 
 from lcverify import compare as cmp
 from lcverify import scenes
@@ -53,7 +53,7 @@ def test_two_levels_of_a_level_independent_scene_agree(runs, tmp_path, capsys):
 
 def test_a_shifted_observable_is_beyond_its_band(runs, tmp_path, capsys):
     a = runs["anchoring-mappings", 0]
-    b = shutil.copytree(a, tmp_path / "doctored")
+    b = hand_written_copy(a, tmp_path / "doctored")
     obs = pd.read_csv(b / "observables.csv")
     obs["sigma_quadrature"] *= 1 + 1e-6  # the scene's quadrature band is 1e-8
     obs.to_csv(b / "observables.csv", index=False)
@@ -127,7 +127,7 @@ def test_bands_come_from_the_options_then_the_scene():
 
 def test_a_value_missing_in_one_table_is_a_difference(runs, tmp_path, capsys):
     a = runs["mms-poisson-planar", 0]
-    b = shutil.copytree(a, tmp_path / "blank")
+    b = hand_written_copy(a, tmp_path / "blank")
     table = pd.read_csv(b / "tables" / "convergence.csv")
     table.loc[0, "error"] = np.nan  # written as an empty cell: "not applicable"
     table.to_csv(b / "tables" / "convergence.csv", index=False)

@@ -55,5 +55,7 @@ def test_bad_solver_path_is_refused():
     scene = scenes.get("mms-poisson-planar")
     with pytest.raises(SettingError, match="no 'nope'"):
         scene.run(0, scene.resolve({"solver": "reference_solver.skfem.scalar:nope"}))
-    with pytest.raises(SettingError, match="package.module:callable"):
+    with pytest.raises(SettingError, match="no entry point of that name in 'lcverify.solvers'"):
         scene.run(0, scene.resolve({"solver": "justaname"}))
+    with pytest.raises(SettingError, match="package.module:callable"):
+        scene.run(0, scene.resolve({"solver": ":nope"}))

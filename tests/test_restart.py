@@ -15,7 +15,8 @@ class Killed(RuntimeError):
 
 
 def test_restart_from_checkpoint_reproduces_the_uninterrupted_run(tmp_path, monkeypatch):
-    full, _ = solve_retraction(PROBLEM)
+    full, _ = solve_retraction(PROBLEM, checkpoint=str(tmp_path / "whole.npz"), checkpoint_every=3)
+    plain, _ = solve_retraction(PROBLEM)
     ckpt = str(tmp_path / "ckpt.npz")
     real_save = stepper.save_checkpoint
     calls = {"n": 0}
@@ -34,4 +35,8 @@ def test_restart_from_checkpoint_reproduces_the_uninterrupted_run(tmp_path, monk
     assert cost["resumed"] and cost["wall_seconds"] > 0
     assert len(resumed) == len(full)
     assert list(resumed.columns) == list(full.columns)  # the energy budget included
-    assert np.allclose(resumed.to_numpy(), full.to_numpy(), rtol=1e-10, atol=1e-12)
+    # bit for bit: a run that checkpoints drops its Jacobian and PARDISO analysis at each
+    # checkpoint, as a resumed run starts without them
+    assert np.array_equal(resumed.to_numpy(), full.to_numpy())
+    # a run without checkpoints keeps them, so it differs from one with at round-off only
+    assert np.allclose(plain.to_numpy(), full.to_numpy(), rtol=1e-10, atol=1e-12)

@@ -8,11 +8,11 @@ import builtins
 import json
 import pickle
 import re
-import shutil
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from results_dirs import hand_written_copy
 
 from lcverify import results_format as rf
 from lcverify.cli import main
@@ -51,7 +51,7 @@ def test_the_documented_example_is_accepted_and_passes(tmp_path, capsys):
     run = read_run(tmp_path)
     assert run.code["name"] == json.loads(blocks["json"])["code"]["name"]
     assert main(["check", run.scene, "--from", str(tmp_path), "--json"]) == 0
-    verdicts = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    *verdicts, summary = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     assert len(verdicts) == 4 and all(v["passed"] for v in verdicts)
 
 
@@ -173,7 +173,7 @@ def test_malformed_results_exit_2_naming_file_and_field(
     stored, tmp_path, capsys, command, what, damage, filename, field
 ):
     bad = tmp_path / "bad"
-    shutil.copytree(stored, bad)
+    hand_written_copy(stored, bad)
     damage(bad)
     argv = (
         ["check", SCENE, "--from", str(bad), "--quiet"]
@@ -188,7 +188,7 @@ def test_malformed_results_exit_2_naming_file_and_field(
 
 def test_a_huge_file_is_refused_before_it_is_opened(stored, tmp_path, monkeypatch):
     bad = tmp_path / "bad"
-    shutil.copytree(stored, bad)
+    hand_written_copy(stored, bad)
     _huge(bad)
 
     def guarded_open(path, *args, **kwargs):
@@ -204,7 +204,7 @@ def test_hostile_json_shapes(tmp_path):
     path = tmp_path / "run.json"
     for text, needle in (
         ('{"a": 1, "a": 2}', "field 'a': appears twice"),
-        ("[" * 100000 + "]" * 100000, "nested too deeply"),
+        ("[" * 100000 + "]" * 100000, "nested 100000 deep, above the bound of 32"),
         ('{"cost": {"dofs": 1, "steps": NaN}}', "field 'steps'"),
         ('{"parameters": {"kappa": 1e999}}', "field 'kappa'"),
         ("[1, 2]", "expected a JSON object"),
@@ -216,7 +216,7 @@ def test_hostile_json_shapes(tmp_path):
 
 def test_a_folder_in_place_of_a_file_is_refused(stored, tmp_path):
     bad = tmp_path / "bad"
-    shutil.copytree(stored, bad)
+    hand_written_copy(stored, bad)
     (bad / "observables.csv").unlink()
     (bad / "observables.csv").mkdir()
     with pytest.raises(rf.ResultsError, match="observables.csv: cannot read: whole file: not a regular file"):
@@ -228,7 +228,7 @@ def test_field_snapshots_with_meshio(stored, tmp_path):
     import numpy as np
 
     d = tmp_path / "with-fields"
-    shutil.copytree(stored, d)
+    hand_written_copy(stored, d)
     (d / "fields").mkdir()
     points = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
     phi = np.array([-1.0, 0.2, 1.0])

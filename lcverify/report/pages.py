@@ -27,8 +27,16 @@ def _run_and_store(name: str, level: int | None, stored: str) -> str:
     lvl = scene.check_level(scene.default_level if level is None else level)
     _fresh(stored)
     run = scene.run(lvl, scene.resolve(scene.report_settings), workdir=stored)
-    run.write(stored)
+    _store(run, stored)
     return name
+
+
+def _store(run, stored) -> None:
+    """Write the run, then remove its checkpoints: a finished run leaves none to resume."""
+    from lcverify.outdir import remove_checkpoints
+
+    run.write(stored)
+    remove_checkpoints(stored)
 
 
 def _run_in_workers(names, level, out: Path, jobs: int, progress) -> None:
@@ -86,8 +94,8 @@ def write_report(
         else:
             _fresh(stored)
             run = scene.run(lvl, scene.resolve(scene.report_settings), progress=progress, workdir=str(stored))
-            run.write(stored)
-        verdicts = scene.checks(run)
+            _store(run, stored)
+        verdicts = scene.judge(run)
         page = [
             f"# {name}\n",
             scene.summary + "\n",
@@ -108,7 +116,7 @@ def write_report(
         if name not in results and (stored / "run.json").exists():
             try:
                 run = read_run(stored)
-                results[name] = (scenes.get(name).checks(run), run.cost.wall_seconds)
+                results[name] = (scenes.get(name).judge(run), run.cost.wall_seconds)
             except (ValueError, KeyError) as exc:  # a run of an older scene: left out, and said
                 if progress:
                     progress(f"{name}: stored run left out of the summary ({exc})")

@@ -8,13 +8,32 @@ to produce a :class:`~lcverify.runs.Run`, and judges a Run with checks that retu
 from __future__ import annotations
 
 import math
+import re
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any
 
 from lcverify.errors import SettingError
+from lcverify.results_format import MAX_INT, NUMBER, excerpt
 from lcverify.runs import Run
+
+
+def _strict(kind, text):
+    """``text`` as ``kind`` (int, float, str, bool), or None when it is not one, strictly."""
+    if isinstance(text, bool) or kind is bool:
+        return text if isinstance(text, bool) and kind is bool else None
+    if isinstance(text, kind):
+        return text
+    if kind is float and isinstance(text, int) and abs(text) <= MAX_INT:
+        return float(text)
+    if not isinstance(text, str):
+        return None
+    if kind is int:
+        return int(text) if re.fullmatch(r"[+-]?\d{1,18}", text.strip(), re.ASCII) else None
+    if kind is float:
+        return float(text) if NUMBER.fullmatch(text.strip()) and len(text) <= 64 else None
+    return kind(text)
 
 
 @dataclass(frozen=True)
@@ -28,11 +47,19 @@ class Setting:
     choices: tuple | None = None
 
     def parse(self, name: str, text: Any):
+        """The value of ``text`` (a string from --set, or a typed value from run.json), checked.
+
+        Numbers are read strictly: ASCII decimal digits only (``1_0``, other scripts' digits and
+        full-width digits are refused, although Python's int() and float() accept them); an
+        int setting takes no fraction, a number no bool.
+        """
         kind = type(self.default)
-        try:
-            value = kind(text) if not isinstance(text, kind) else text
-        except (TypeError, ValueError):
-            raise SettingError(f"setting {name!r}: cannot read {text!r} as {kind.__name__}") from None
+        value = _strict(kind, text)
+        if value is None:
+            raise SettingError(
+                f"setting {name!r}: cannot read {excerpt(text)} as {kind.__name__}"
+                + (" (ASCII decimal digits only)" if kind in (int, float) else "")
+            )
         if isinstance(value, float) and not math.isfinite(value):
             raise SettingError(f"setting {name!r} = {value!r}: must be finite")
         if self.choices is not None and value not in self.choices:
@@ -103,7 +130,13 @@ class Scene(ABC):
                     f"scene {self.name!r} has no setting {key!r}; it has {sorted(self.settings)}"
                 )
             values[key] = self.settings[key].parse(key, text)
+        self.check_settings(values)
         return values
+
+    def check_settings(self, values: dict[str, Any]) -> None:
+        """Checks that span settings or read a list setting against the scene's catalogue
+        (a SettingError naming the setting); none by default."""
+        return None
 
     def check_level(self, level: int) -> int:
         if not isinstance(level, int) or not 0 <= level <= self.max_level:
@@ -123,6 +156,45 @@ class Scene(ABC):
     @abstractmethod
     def checks(self, run: Run) -> list[Verdict]:
         """The verdicts on a run (this scene's or another code's, read back from its files)."""
+
+    def settings_of(self, run: Run, where: str = "run.json") -> dict[str, Any]:
+        """The scene's settings as ``run`` records them (run.json's ``parameters``), each
+        checked against its type and range, defaults for those not recorded; the level checked
+        too. Other keys of ``parameters`` are values the run derived (e.g. ``cahn_used``) and
+        are kept as they are."""
+        given = {k: v for k, v in run.parameters.items() if k in self.settings}
+        in_process = {k: v for k, v in given.items() if callable(v)}  # a solver handed over as an object
+        try:
+            self.check_level(run.level)
+            return {**self.resolve({k: v for k, v in given.items() if k not in in_process}), **in_process}
+        except SettingError as exc:
+            raise SettingError(f"{where}: field 'parameters' or 'level': {exc}") from None
+
+    def coverage(self, run: Run, settings: dict[str, Any]) -> list[str]:
+        """What the checks need that ``run`` lacks (rungs, cases, a time window), one line each;
+        [] when complete. Scenes with ladders or time windows override it."""
+        return []
+
+    def judge(self, run: Run) -> list[Verdict]:
+        """:meth:`checks`, plus a failing verdict for each check the settings call for that the
+        results could not give (a case or rung removed from a table drops its check), and one
+        for each item :meth:`coverage` finds missing. A verdict covers what the scene requires,
+        or fails naming what is missing."""
+        settings = self.settings_of(run)
+        verdicts = self.checks(run)
+        got = {v.check for v in verdicts}
+        for name in self.check_names(settings):
+            if name not in got:
+                verdicts.append(
+                    self.verdict(
+                        name, math.nan, math.nan, math.nan, False, "missing: the results lack its data"
+                    )
+                )
+        for missing in self.coverage(run, settings):
+            verdicts.append(
+                self.verdict("coverage", math.nan, math.nan, math.nan, False, f"missing: {missing}")
+            )
+        return verdicts
 
     def status(self, v: Verdict) -> str:
         """PASS, KNOWN FAIL (listed in ``known_failures``) or **FAIL**, for the report."""

@@ -12,7 +12,6 @@ convergence stays fast ("modified Newton"), and is refreshed otherwise.
 
 from __future__ import annotations
 
-import json
 import os
 import time
 from dataclasses import asdict
@@ -20,6 +19,7 @@ from dataclasses import asdict
 import numpy as np
 
 from reference_solver.common import bdf
+from reference_solver.common import checkpoint as checkpoint_file
 from reference_solver.common.bdf import StepFailure, StepStats
 from reference_solver.skfem import linalg
 from reference_solver.skfem.newton import JacobianReuse, NewtonDivergence, newton
@@ -31,44 +31,61 @@ def _count(stats: StepStats, report) -> None:
         stats.factorizations += report.factorizations
 
 
+CHECKPOINT_ARRAYS = ("t", "dt", "times", "past")
+CHECKPOINT_TEXTS = ("stats", "payload")
+
+
+class CheckpointPath(str):
+    """A checkpoint file name that carries ``key``, the problem and discretisation it is of."""
+
+    key: str = ""
+
+
 def save_checkpoint(path, t, dt, times, past, stats, payload) -> None:
-    """Everything a rerun needs to go on: time, step, BDF history, counters, the caller's rows."""
-    tmp = f"{path}.tmp.npz"
-    np.savez(
-        tmp,
-        t=t,
-        dt=dt,
-        times=np.array(times),
-        past=np.array(past),
-        stats=json.dumps(asdict(stats)),
-        payload=json.dumps(payload),
-    )
-    os.replace(tmp, path)
+    """Everything a rerun needs to go on: time, step, BDF history, counters, the caller's rows
+    (:mod:`reference_solver.common.checkpoint`: versioned, checksummed, of one problem)."""
+    arrays = {"t": t, "dt": dt, "times": np.array(times), "past": np.array(past)}
+    checkpoint_file.save(path, _key(path), arrays, {"stats": asdict(stats), "payload": payload})
 
 
-def fingerprinted(checkpoint: str | None, key: str) -> str | None:
+def _key(path) -> str:
+    return getattr(path, "key", "") or os.path.basename(str(path))
+
+
+def fingerprinted(checkpoint: str | None, key: str) -> CheckpointPath | None:
     """The checkpoint file for one problem: ``checkpoint`` with the first 12 hex digits of
     sha1(``key``) added to its stem (``key``: the problem and its discretisation), so a
-    checkpoint is only resumed by a run of the same problem; None stays None."""
+    checkpoint is only resumed by a run of the same problem; the key goes with it and is
+    checked inside the file; None stays None."""
     if not checkpoint:
         return checkpoint
     import hashlib
 
     stem, ext = os.path.splitext(checkpoint)
-    return f"{stem}-{hashlib.sha1(key.encode()).hexdigest()[:12]}{ext or '.npz'}"
+    path = CheckpointPath(f"{stem}-{hashlib.sha1(key.encode()).hexdigest()[:12]}{ext or '.npz'}")
+    path.key = key
+    return path
 
 
-def load_checkpoint(path):
-    with np.load(path, allow_pickle=False) as data:
-        stats = StepStats(**json.loads(str(data["stats"])))
-        return (
-            float(data["t"]),
-            float(data["dt"]),
-            list(data["times"]),
-            list(data["past"]),
-            stats,
-            json.loads(str(data["payload"])),
+def load_checkpoint(path, t0: float, t_end: float, shape: tuple):
+    """(t, dt, times, past, stats, payload) of a checkpoint of this problem, refused (one line,
+    :class:`~lcverify.errors.CheckpointError`) when damaged, foreign, or out of range: t outside
+    [t0, t_end], a step that is not positive, a history that is not of this state's shape."""
+    arrays, texts = checkpoint_file.load(path, _key(path), CHECKPOINT_ARRAYS, CHECKPOINT_TEXTS)
+    t, dt, times, past = (arrays[k] for k in CHECKPOINT_ARRAYS)
+    if t.shape != () or not t0 <= float(t) <= t_end:
+        raise checkpoint_file.refuse(
+            path, f"t = {float(np.ravel(t)[0]):g} lies outside this run's [{t0:g}, {t_end:g}]"
         )
+    if dt.shape != () or not float(dt) > 0:
+        raise checkpoint_file.refuse(path, "its time step is not a positive number")
+    if times.ndim != 1 or not 1 <= len(times) <= 3 or past.shape != (len(times), *shape):
+        raise checkpoint_file.refuse(path, f"its history has shape {past.shape}, this state {shape}")
+    try:
+        stats = StepStats(**texts["stats"])
+    except TypeError as exc:
+        raise checkpoint_file.refuse(path, f"entry 'stats' does not fit ({str(exc)[:60]})") from None
+    return float(t), float(dt), list(times), list(past), stats, texts["payload"]
 
 
 def integrate(
@@ -119,11 +136,12 @@ def integrate(
     wall_before = 0.0  # wall seconds spent before a checkpoint this run resumes from
     resumed = checkpoint is not None and os.path.exists(checkpoint)
     if resumed:
-        t, dt, times, past, loaded, saved = load_checkpoint(checkpoint)
+        t, dt, times, past, loaded, saved = load_checkpoint(checkpoint, t0, t_end, x0.shape)
         vars(stats).update(vars(loaded))
         stats.resumed = True
         wall_before = stats.wall_seconds
         payload(saved)
+        linalg.release()  # the analyses the setup made (same pattern, other values): as at a save
         pending = [o for o in pending if o > t + 1e-12]
         if progress:
             progress(f"resumed from {checkpoint} at t = {t:.4g} ({stats.accepted} steps done)")
@@ -193,7 +211,11 @@ def integrate(
         if checkpoint is not None and stats.accepted % checkpoint_every == 0:
             stats.wall_seconds = wall_before + time.perf_counter() - start
             save_checkpoint(checkpoint, t, dt, times, past, stats, payload())
-            cache.invalidate()  # a resumed run starts with a fresh Jacobian: so does this one
+            # a resumed run starts with a fresh Jacobian and no kept PARDISO analysis (its
+            # ordering and matching come from the first matrix's values): so does this one, and
+            # a resumed run reproduces the uninterrupted one bit for bit
+            cache.invalidate()
+            linalg.release()
     stats.wall_seconds = wall_before + time.perf_counter() - start
     linalg.release()
     return stats

@@ -244,7 +244,7 @@ class Retraction(Scene):
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         settings = self._baseline(settings)
         tau = self.theory_time(settings["viscosity_ratio"])
         finest = settings["cahn"] / 2**level

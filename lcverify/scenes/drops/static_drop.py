@@ -79,7 +79,7 @@ class StaticDrop(Scene):
         from lcverify import theory
 
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         rungs = RUNGS + (((0.0125, 2.0),) if level >= 1 else ())
         cost, rows = Cost(), []
         with Timer(cost):

@@ -69,7 +69,7 @@ class EnergyDecay(Scene):
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         cost, rows, last = Cost(), [], None
         with Timer(cost):
             for k in range(4 + level):
@@ -179,7 +179,7 @@ class EnergyBudgetFull(EnergyDecay):
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         cost, rows = Cost(), []
         with Timer(cost):
             for gamma in self.gammas(settings["gammas"]):

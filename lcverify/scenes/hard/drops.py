@@ -120,7 +120,7 @@ class HardDrop(CaseRuns):
         """(key, problem) pairs, one per run."""
 
     def attempt_case(self, settings, key, problem, progress):
-        return attempt(load(settings["solver"]), problem, key, progress)
+        return attempt(load(settings["solver"], self.problem_kind), problem, key, progress)
 
     def volume(self, check, run, key):
         """|V(t_last)/V(0) - 1| of the spheroid through the axis crossings (module docstring)."""

@@ -17,7 +17,7 @@ from abc import abstractmethod
 import pandas as pd
 import sympy as sp
 
-from lcverify.convergence import ORDER_TOL, convergence_table, judge_order
+from lcverify.convergence import ORDER_TOL, convergence_table, judge_order, missing_rungs
 from lcverify.errors import SettingError
 from lcverify.model.terms import Terms
 from lcverify.protocol import CoupledProblem, load
@@ -130,6 +130,13 @@ class ManufacturedScene(Scene):
         if text == "each":
             return ["base", *self.single_terms, "all"]
         configs = [c.strip() for c in text.split(",") if c.strip()]
+        if not configs:
+            raise SettingError(
+                f"setting 'configs' = {text!r}: names no configuration; use each, all, or a comma list "
+                f"of base, all, {', '.join(self.single_terms)}"
+            )
+        if len(set(configs)) < len(configs):
+            raise SettingError(f"setting 'configs' = {text!r}: names a configuration twice")
         for c in configs:
             if c not in ("base", "all", *self.single_terms):
                 raise SettingError(
@@ -151,6 +158,19 @@ class ManufacturedScene(Scene):
         if settings["temporal"]:
             cases += [name for _, _, name in self.temporal_cases(settings["couplings"])]
         return [f"{c}: {f} {n} order" for c in cases for (f, n) in self.space_orders]
+
+    def check_settings(self, values):
+        self.configs(values["configs"])
+
+    def coverage(self, run, settings):
+        """Every configuration and BDF ladder of the settings, each with its 4 + level rungs."""
+        cases = self.configs(settings["configs"])
+        if settings["temporal"]:
+            cases += [name for _, _, name in self.temporal_cases(settings["couplings"])]
+        table = run.tables.get("convergence")
+        if table is None:
+            return ["table 'convergence'"]
+        return missing_rungs(table, dict.fromkeys(cases, 4 + run.level), self.space_orders)
 
     def _problem(self, solution, config, cells, scheme, dt, t_end, coupling="monolithic"):
         sol, exact, grads, src = problem_data(
@@ -176,7 +196,7 @@ class ManufacturedScene(Scene):
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         cost, records = Cost(), []
         off = self.all_rungs_offset
         with Timer(cost):

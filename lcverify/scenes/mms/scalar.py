@@ -25,7 +25,8 @@ import functools
 import pandas as pd
 import sympy as sp
 
-from lcverify.convergence import ORDER_TOL, convergence_table, judge_table, with_expected
+from lcverify.convergence import ORDER_TOL, convergence_table, judge_table, missing_rungs, with_expected
+from lcverify.errors import SettingError
 from lcverify.protocol import ScalarProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
@@ -73,9 +74,32 @@ class ScalarMMS(Scene):
     max_level = 3
     problem_kind = "scalar"
 
+    def cases(self, settings) -> list[str]:
+        """The ladders these settings run: P1 and/or P2 in space, BDF1 and BDF2 in time (the
+        temporal ladder runs P2, so it goes with it)."""
+        degrees = [f"P{d}" for d in self.degrees(settings["degrees"])]
+        return degrees + (["BDF1", "BDF2"] if self.time_solution and "P2" in degrees else [])
+
+    @staticmethod
+    def degrees(text: str) -> list[int]:
+        parts = [d.strip() for d in text.split(",")]
+        if any(d not in ("1", "2") for d in parts) or len(set(parts)) < len(parts):
+            raise SettingError(f"setting 'degrees' = {text!r}: must be '1,2', '1' or '2'")
+        return sorted(int(d) for d in parts)
+
+    def check_settings(self, values):
+        self.degrees(values["degrees"])
+
     def check_names(self, settings):
-        cases = ["P1", "P2"] + (["BDF1", "BDF2"] if self.time_solution else [])
-        return [f"{c} {n} order" for c in cases for n in ("L2", "H1")]
+        return [f"{c} {n} order" for c in self.cases(settings) for n in ("L2", "H1")]
+
+    def coverage(self, run, settings):
+        """The P1, P2 (and BDF1, BDF2) ladders, each with its 4 + level rungs."""
+        cases = self.cases(settings)
+        table = run.tables.get("convergence")
+        if table is None:
+            return ["table 'convergence'"]
+        return missing_rungs(table, dict.fromkeys(cases, 4 + run.level), [("u", "L2"), ("u", "H1")])
 
     settings = {
         "solver": Setting(
@@ -85,23 +109,26 @@ class ScalarMMS(Scene):
         "kappa": Setting(1.0, "diffusivity", low=1e-3, high=1e3),
         "coarsest_cells": Setting(4, "cells per side on the coarsest rung", low=2, high=64),
         "dt_coarsest": Setting(0.1, "coarsest time step of the temporal ladder", low=1e-4, high=0.5),
+        "degrees": Setting(
+            "1,2", "element degrees of the spatial ladders: '1,2', '1' or '2' (P2 also runs BDF)"
+        ),
     }
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         rungs = 4 + level
         cost = Cost()
         records = []
         with Timer(cost):
             problem = _problem_factory(self.space_solution, settings["kappa"], self.transient)
-            for degree in (1, 2):
+            for degree in self.degrees(settings["degrees"]):
                 for k in range(rungs):
                     n = settings["coarsest_cells"] * 2**k
                     t_end = 0.5 if self.transient else 0.0
                     prob = problem(degree, n, self.transient, "BDF2", 0.25, t_end)
                     records += self._solve(solve, prob, f"P{degree}", cost, progress)
-            if self.time_solution:
+            if "BDF1" in self.cases(settings):
                 problem = _problem_factory(self.time_solution, settings["kappa"], True)
                 for scheme in ("BDF1", "BDF2"):
                     for k in range(rungs):

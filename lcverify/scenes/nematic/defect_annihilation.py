@@ -166,7 +166,7 @@ class DefectAnnihilation(Scene):
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         meshes = (1.0, 2.0) if level == 0 else (2.0, 4.0)
         jobs = [("mesh", cpc, 1e-3) for cpc in meshes]
         if not self.backflow:

@@ -181,7 +181,7 @@ class SaturnRing(Scene):
 
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         cost, rows = Cost(), []
         base = settings["radius_over_coherence"]
         meshes = (1.0, 2.0, 4.0) if level == 0 else (2.0, 4.0, 8.0)

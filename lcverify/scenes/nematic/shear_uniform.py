@@ -125,13 +125,17 @@ class ShearUniform(Scene):
         return Run(self.name, level, {**settings, "q_e": c.q_e}, obs, cost, tables={"series": series})
 
     def checks(self, run):
+        # the references come from the scene's settings and the appendix's constants, never
+        # from values the results state about themselves (xi, q_e)
+        settings = self.settings_of(run)
+        q_e = m.preset("qiu2021-planar").coefficients().q_e
         s = run.tables["series"]
-        g = float(run.parameters["shear_rate"])
+        g = settings["shear_rate"]
         al = s[s.kind == "aligning"]
         th_end, q_end = float(al.angle.iloc[-1]), float(al.q.iloc[-1])
         # the director n and -n are one state: fold the angle into (-pi/2, pi/2]
         th_end = (th_end + math.pi / 2) % math.pi - math.pi / 2
-        xi = float(al.xi.iloc[0])
+        xi = settings["xi_aligning"]
         th_L = theory.leslie_angle(xi, q_end, g)
         err = abs(math.degrees(th_end - th_L)) if math.isfinite(th_L) else math.inf
         out = [
@@ -147,12 +151,12 @@ class ShearUniform(Scene):
             )
         ]
         tu = s[s.kind == "tumbling"]
-        xi_t = float(tu.xi.iloc[0])
+        xi_t = settings["xi_tumbling"]
         turns = np.unwrap(2.0 * tu.angle.to_numpy()) / 2.0  # n ~ -n: the angle is defined mod pi
         t = tu.t.to_numpy()
         crossings = [_crossing_time(t, turns, turns[0] - k * math.pi) for k in (1, 2)]
         period = crossings[1] - crossings[0] if all(math.isfinite(v) for v in crossings) else math.nan
-        expected = theory.tumbling_period(xi_t, float(run.parameters["q_e"]), g)
+        expected = theory.tumbling_period(xi_t, q_e, g)
         rel = abs(period / expected - 1.0) if math.isfinite(period) else math.inf
         with_vorticity = bool(turns[-1] < turns[0]) == (g > 0)  # v = (gdot y, 0, 0) turns clockwise
         out.append(
@@ -163,7 +167,7 @@ class ShearUniform(Scene):
                 PERIOD_TOL,
                 rel <= PERIOD_TOL and with_vorticity,
                 f"xi = {xi_t:g}: "
-                f"lambda = {theory.flow_alignment_parameter(xi_t, float(run.parameters['q_e'])):.6f}, "
+                f"lambda = {theory.flow_alignment_parameter(xi_t, q_e):.6f}, "
                 f"period between the director's second and third half-turn {period:.6g} against "
                 f"2 pi / (gdot sqrt(1 - lambda^2)) = {expected:.6g} (relative {rel:.1e}); the director turns "
                 + ("with the vorticity" if with_vorticity else "against the vorticity (wrong)"),

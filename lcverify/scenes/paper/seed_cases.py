@@ -311,7 +311,7 @@ class SeedCase(SeedCasePages, Scene):
     # --- run ------------------------------------------------------------------------------------
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         p = self.problem(level, settings)
         cost, fields = Cost(), {}
         with Timer(cost):
@@ -329,8 +329,12 @@ class SeedCase(SeedCasePages, Scene):
     def baseline(self, level, settings, p, progress=None):
         """The N/N run of Fig. 9: (table, cost) of the chosen baseline solver."""
         if settings["baseline"] == "same-solver":
-            return load(settings["solver"])(self.problem(level, settings, newtonian=True), progress=progress)
-        return load(settings["retraction_solver"])(self.retraction_problem(p), progress=progress)
+            return load(settings["solver"], self.problem_kind)(
+                self.problem(level, settings, newtonian=True), progress=progress
+            )
+        return load(settings["retraction_solver"], "retraction")(
+            self.retraction_problem(p), progress=progress
+        )
 
     def assemble(self, level, settings, p, table, c, base, cb, cost) -> Run:
         """The Run of a nematic run (table, cost c) and its N/N baseline (base, cb)."""

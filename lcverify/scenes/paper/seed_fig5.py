@@ -136,7 +136,7 @@ class ElastocapillaryScaling(Scene):
     def run(self, level, settings, progress=None, workdir=None):
         self.check_level(level)
         values = parse_values(settings["l_ec_values"])
-        solve = load(settings["solver"])
+        solve = load(settings["solver"], self.problem_kind)
         rows, cost, fields = [], Cost(), {}
         with Timer(cost):
             for n in self.cases:
