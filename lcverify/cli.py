@@ -53,7 +53,7 @@ def _run(args):
     with claim(args.out, scene.name, level, settings, args.force, args.restart) as out:
         run = scene.run(level, settings, progress=_progress(args.quiet), workdir=args.out)
         if out is not None:
-            run.write(out)
+            scene.stamped(run).write(out)
             remove_checkpoints(out)
     return scene, run
 
@@ -100,6 +100,7 @@ def _stored(args):
     if run.scene != scene.name:
         raise SettingError(f"{args.from_dir}/run.json: field 'scene' is {run.scene!r}, not {scene.name!r}")
     scene.settings_of(run, f"{args.from_dir}/run.json")
+    scene.check_versions(run, f"{args.from_dir}/run.json")
     return scene, run
 
 
@@ -222,8 +223,17 @@ def cmd_sweep(args) -> int:
 def cmd_report(args) -> int:
     from lcverify.report.pages import write_report
 
-    names = args.scenes or scenes.quick_names()
     usable(args.out)
+    if args.from_dirs:
+        from lcverify.report.pages import write_report_from
+
+        if args.scenes or args.reuse or args.level is not None:
+            raise SettingError(
+                "report --from judges the directories given: --scenes, --reuse and --level cannot apply"
+            )
+        print(f"wrote {write_report_from(args.out, args.from_dirs, _progress(args.quiet))}")
+        return 0
+    names = args.scenes or scenes.quick_names()
     summary = write_report(
         args.out, names, level=args.level, progress=_progress(args.quiet), reuse=args.reuse, jobs=args.jobs
     )
@@ -361,28 +371,43 @@ def build_parser() -> argparse.ArgumentParser:
     )
     c.set_defaults(func=cmd_compare)
     w = sub.add_parser("sweep", help="run a scene over the Cartesian product of settings")
-    w.add_argument("scene")
-    w.add_argument("--set", action="append", metavar="NAME=V1,V2,...", default=[])
-    w.add_argument("--level", type=int, default=None)
+    w.add_argument("scene", help="a scene name (lcverify list)")
+    w.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=V1,V2,...",
+        default=[],
+        help="a setting and its values (repeat for more settings: the grid is their product)",
+    )
+    w.add_argument("--level", type=int, default=None, help="refinement level (default: the scene's own)")
     w.add_argument("--workers", type=int, default=None, help="worker processes (default min(2, CPUs))")
     w.add_argument(
         "--out", default="sweep-out", help="one folder per point and sweep.csv (default sweep-out)"
     )
-    w.add_argument("--quiet", action="store_true")
+    w.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     w.set_defaults(func=cmd_sweep)
     r = sub.add_parser("report", help="run the quick suite and write the Markdown report")
-    r.add_argument("--out", default="reports")
-    r.add_argument("--level", type=int, default=None)
+    r.add_argument(
+        "--out", default="reports", help="where summary.md, the pages and data/ go (default reports)"
+    )
+    r.add_argument("--level", type=int, default=None, help="level of every scene (default: each scene's own)")
     r.add_argument(
         "--scenes", nargs="*", help="these scenes (default: the quick suite, every scene but the long sweeps)"
     )
-    r.add_argument("--quiet", action="store_true")
+    r.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     r.add_argument(
         "--reuse",
         action="store_true",
         help="rebuild the pages from the runs stored under OUT/data instead of rerunning",
     )
     r.add_argument("--jobs", type=int, default=1, help="run the scenes in this many worker processes")
+    r.add_argument(
+        "--from",
+        dest="from_dirs",
+        nargs="+",
+        metavar="DIR",
+        help="pages for these results directories (any code's), judged by their scenes, into --out",
+    )
     r.set_defaults(func=cmd_report)
     mu = sub.add_parser("mutants", help="run the planted errors through their scenes: the kill matrix")
     mu.add_argument(
@@ -411,7 +436,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write the page from every cell stored under OUT/data/mutants/jobs, run nothing",
     )
-    mu.add_argument("--quiet", action="store_true")
+    mu.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     mu.set_defaults(func=cmd_mutants)
     return p
 

@@ -27,7 +27,7 @@ import pandas as pd
 from lcverify import scenes
 from lcverify.convergence import ORDER_TOL
 from lcverify.errors import SettingError
-from lcverify.results_format import ResultsError, refuse
+from lcverify.results_format import ResultsError, hardware_text, refuse
 from lcverify.runs import Run, read_run
 
 LADDER_KEYS = ("level", "h", "dt", "h_over_eps", "eps", "cells_per_eps", "cells", "cells_per_side", "rung")
@@ -391,7 +391,7 @@ def write_outputs(out_dir, c: Comparison, figures: bool = True) -> Path:
                 "level": r.level,
                 "code": f"{r.code.get('name', 'unknown')} {r.code.get('version', '')}".strip(),
                 "commit": r.code.get("commit", r.provenance.get("git_commit", "")),
-                "hardware": r.code.get("hardware", r.provenance.get("machine", "")),
+                "hardware": hardware_text(r.code.get("hardware", r.provenance.get("machine", ""))),
                 "DOFs": r.cost.dofs,
                 "wall seconds": r.cost.wall_seconds,
             }

@@ -14,6 +14,7 @@ import textwrap
 from pathlib import Path
 
 from lcverify import scenes
+from lcverify.results_format import hardware_text
 
 REPORTS = Path(__file__).resolve().parent.parent / "reports" / "data"
 
@@ -74,6 +75,6 @@ def describe(name: str, reports: Path = REPORTS) -> str:
         lines.append(
             f"level {run.level} at the report's settings {scene.report_settings or '(defaults)'}: "
             f"{run.cost.wall_seconds:.1f} s wall, {run.cost.dofs} DOFs, {run.cost.steps} steps "
-            f"({run.code.get('hardware', '')})"
+            f"({hardware_text(run.code.get('hardware', ''))})"
         )
     return "\n".join(lines) + "\n"

@@ -37,7 +37,12 @@ def load(path, kind: str | None = None) -> Callable:
     try:
         module = importlib.import_module(module_name)
     except ImportError as exc:
-        raise SettingError(f"implementation {path!r}: cannot import {module_name!r} ({exc})") from None
+        hint = (
+            "; the reference solver needs its extra: pip install 'lcverify[reference]'"
+            if "skfem" in str(exc)
+            else ""
+        )
+        raise SettingError(f"implementation {path!r}: cannot import {module_name!r} ({exc}){hint}") from None
     try:
         obj = getattr(module, attr)
     except AttributeError:

@@ -36,11 +36,18 @@ EXCERPT = 80
 NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 #: the largest integer a count may hold (int64)
 MAX_INT = 2**63 - 1
-FORMAT = "lcverify-results/1"
+FORMAT = "lcverify-results/2"
+#: the earlier format: ``format`` absent or "lcverify-results/1", ``code`` an object of strings
+LEGACY = "lcverify-results/1"
+#: the schema of format 2 (JSON Schema 2020-12), the rules :func:`validate_meta` implements
+SCHEMA = Path(__file__).resolve().parent / "schemas" / "run-2.schema.json"
 #: the only unit system the suite's scenes are written in: lengths in R (the drop radius),
 #: time in eta_host R / sigma, stresses in sigma / R (each scene's docstring gives its scales)
 UNITS = ("nondimensional",)
 CODE_FIELDS = ("name", "version", "commit", "hardware")
+#: format 2: what ``code`` must hold, and its ``hardware``
+CODE_REQUIRED = ("name", "version", "url", "hardware")
+HARDWARE_REQUIRED = ("cores", "memory_gib", "cpu")
 COST_NUMBERS = ("dofs", "steps", "newton_iterations", "wall_seconds", "peak_memory_mb")
 SNAPSHOT_SUFFIXES = (".vtu", ".xdmf")
 _BINARY = {b"\x80": "a Python pickle", b"PK\x03\x04": "a zip/npz archive", b"\x93NUMPY": "a numpy .npy file"}
@@ -392,13 +399,14 @@ def validate_meta(path: str | Path, meta: dict, scene_names=None) -> dict:
         if key not in meta:
             raise refuse(path, None, f"missing field {key!r}")
         _kind(path, meta, key, kind, label)
-    if meta.get("format", FORMAT) != FORMAT:
-        raise refuse(path, "field 'format'", f"{meta['format']!r:.60}; this suite reads {FORMAT!r}")
+    fmt = meta.get("format", LEGACY)
+    if fmt not in (FORMAT, LEGACY):
+        raise refuse(path, "field 'format'", f"{excerpt(fmt)}; this suite reads {FORMAT!r} (and {LEGACY!r})")
     if scene_names is not None and meta["scene"] not in scene_names:
         name = meta["scene"]
         raise refuse(path, "field 'scene'", f"{name!r:.60} is not a registered scene (see `lcverify list`)")
-    if meta["level"] < 0:
-        raise refuse(path, "field 'level'", f"{meta['level']} is negative")
+    if not 0 <= meta["level"] <= 100:
+        raise refuse(path, "field 'level'", f"{excerpt(meta['level'])} is not a level (0..100)")
     units = meta.get("units", UNITS[0])
     if units not in UNITS:
         raise refuse(
@@ -408,9 +416,8 @@ def validate_meta(path: str | Path, meta: dict, scene_names=None) -> dict:
             "time in eta_host R / sigma, stresses in sigma / R)",
         )
     cost = _cost(path, meta.get("cost", {}))
-    code = meta.get("code", {})
-    if not isinstance(code, dict) or any(not isinstance(code.get(k, ""), str) for k in CODE_FIELDS):
-        raise refuse(path, "field 'code'", f"must be an object of strings {list(CODE_FIELDS)}")
+    code = _code(path, meta.get("code", {}), fmt)
+    versions = _versions(path, meta.get("versions", {}))
     prov = meta.get("provenance", {})
     if not isinstance(prov, dict):
         raise refuse(path, "field 'provenance'", "must be an object")
@@ -420,14 +427,75 @@ def validate_meta(path: str | Path, meta: dict, scene_names=None) -> dict:
     snapshots = [_snapshot(path, k, s) for k, s in enumerate(meta.get("snapshots", []) or [])]
     files = _manifest(path, meta.get("files", {}))
     checked = {
+        "format": fmt,
         "units": units,
         "cost": cost,
         "code": code,
+        "versions": versions,
         "provenance": prov,
         "tables": names,
         "files": files,
     }
     return {**meta, **checked, "snapshots": snapshots}
+
+
+def _code(path, code, fmt: str) -> dict:
+    """``code``: format 1, an object of strings; format 2, name, version, url (strings) and
+    hardware {cores, memory_gib, cpu}, required (the suite writes them; another code must)."""
+    if not isinstance(code, dict):
+        raise refuse(path, "field 'code'", "must be an object")
+    if fmt == LEGACY:
+        if any(not isinstance(code.get(k, ""), str) for k in CODE_FIELDS):
+            raise refuse(path, "field 'code'", f"must be an object of strings {list(CODE_FIELDS)}")
+        return code
+    for key in CODE_REQUIRED:
+        if key not in code:
+            raise refuse(
+                path, f"field 'code.{key}'", f"missing (format {FORMAT} requires {list(CODE_REQUIRED)})"
+            )
+    for key in ("name", "version", "url", "commit"):
+        if key in code and not isinstance(code[key], str) or key in ("name", "version") and not code[key]:
+            raise refuse(
+                path,
+                f"field 'code.{key}'",
+                "must be a non-empty string" if key in ("name", "version") else "must be a string",
+            )
+    hw = code["hardware"]
+    if not isinstance(hw, dict):
+        raise refuse(path, "field 'code.hardware'", "must be an object {cores, memory_gib, cpu}")
+    for key in HARDWARE_REQUIRED:
+        if key not in hw:
+            raise refuse(
+                path, f"field 'code.hardware.{key}'", f"missing (required: {list(HARDWARE_REQUIRED)})"
+            )
+    if isinstance(hw["cores"], bool) or not isinstance(hw["cores"], int) or not 1 <= hw["cores"] <= MAX_INT:
+        raise refuse(path, "field 'code.hardware.cores'", f"{excerpt(hw['cores'])} is not a count of cores")
+    if not is_finite_number(hw["memory_gib"]) or hw["memory_gib"] <= 0:
+        raise refuse(path, "field 'code.hardware.memory_gib'", f"{excerpt(hw['memory_gib'])} is not a size")
+    if not isinstance(hw["cpu"], str) or not hw["cpu"]:
+        raise refuse(path, "field 'code.hardware.cpu'", "must name the processor")
+    return code
+
+
+def _versions(path, versions) -> dict:
+    """``versions``: {"scene": int, "catalogue": {entry: int}, "lcverify": str}, all optional."""
+    if not isinstance(versions, dict):
+        raise refuse(path, "field 'versions'", "must be an object")
+    scene = versions.get("scene", 1)
+    if isinstance(scene, bool) or not isinstance(scene, int) or not 1 <= scene <= MAX_INT:
+        raise refuse(path, "field 'versions.scene'", f"{excerpt(scene)} is not a version number")
+    cat = versions.get("catalogue", {})
+    if not isinstance(cat, dict) or any(isinstance(v, bool) or not isinstance(v, int) for v in cat.values()):
+        raise refuse(path, "field 'versions.catalogue'", "must be an object {entry: version number}")
+    return versions
+
+
+def hardware_text(hw) -> str:
+    """A hardware record (format 2's object, or format 1's string) as one line."""
+    if isinstance(hw, dict):
+        extra = f", {hw['accelerator']}" if hw.get("accelerator") else ""
+        return f"{hw.get('cores')} cores, {hw.get('memory_gib', 0):.0f} GiB, {hw.get('cpu')}{extra}"
+    return str(hw)
 
 
 def is_finite_number(v) -> bool:

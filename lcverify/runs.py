@@ -60,6 +60,8 @@ class Run:
     code: dict = field(default_factory=dict)
     units: str = rf.UNITS[0]
     snapshots: list = field(default_factory=list)
+    #: {"scene": the scene's version, "catalogue": {entry: version}, "lcverify": the suite's}
+    versions: dict = field(default_factory=dict)
     #: fields still in memory, ``{name: (t, meshio.Mesh)}``: :meth:`write` puts each in
     #: ``fields/NAME.vtu`` and lists it in ``snapshots``
     fields: dict = field(default_factory=dict, repr=False, compare=False)
@@ -98,6 +100,7 @@ class Run:
             "parameters": _jsonable(self.parameters),
             "cost": _jsonable(self.cost.__dict__),
             "code": self.code or code_record(self.parameters, prov),
+            "versions": self.versions,
             "provenance": prov,
             "tables": sorted(self.tables),
         }
@@ -146,6 +149,7 @@ def read_run(run_dir: str | Path, scene_names=None) -> Run:
         meta["code"],
         meta["units"],
         meta["snapshots"],
+        meta["versions"],
     )
 
 
@@ -156,27 +160,49 @@ class Timer:
         self.cost = cost
 
     def __enter__(self):
+        reset_peak_memory()
         self._start = time.perf_counter()
         return self.cost
 
     def __exit__(self, *exc):
         self.cost.wall_seconds += time.perf_counter() - self._start
-        self.cost.peak_memory_mb = peak_memory_mb()
+        self.cost.peak_memory_mb = max(self.cost.peak_memory_mb, peak_memory_mb())
+        return False
+
+
+def reset_peak_memory() -> bool:
+    """Start this process's peak resident memory afresh (Linux: ``5`` into /proc/self/clear_refs
+    resets VmHWM), so that a run's peak is its own, not that of whatever ran before it in the
+    same worker; False where the system has no such reset."""
+    try:
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")
+        return True
+    except OSError:
         return False
 
 
 def peak_memory_mb() -> float:
-    """Peak resident memory of this process (ru_maxrss is in KiB on Linux, bytes on macOS)."""
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return rss / (1024.0**2 if sys.platform == "darwin" else 1024.0)
+    """Peak resident memory of this process since :func:`reset_peak_memory` (VmHWM of
+    /proc/self/status), else over its lifetime (ru_maxrss: KiB on Linux, bytes on macOS)."""
+    try:
+        with open("/proc/self/status", encoding="ascii", errors="replace") as fh:
+            kib = next(float(ln.split()[1]) for ln in fh if ln.startswith("VmHWM:"))
+        return kib / 1024.0
+    except (OSError, StopIteration, ValueError, IndexError):
+        rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        return rss / (1024.0**2 if sys.platform == "darwin" else 1024.0)
 
 
 def provenance() -> dict:
     import numpy
     import scipy
-    import skfem
     import sympy
 
+    try:
+        import skfem  # the reference solver's, an optional extra
+    except ImportError:
+        skfem = None
     return {
         "lcverify": __version__,
         "git_commit": git_commit(),
@@ -184,39 +210,68 @@ def provenance() -> dict:
         "numpy": numpy.__version__,
         "scipy": scipy.__version__,
         "sympy": sympy.__version__,
-        "scikit-fem": getattr(skfem, "__version__", "unknown"),
+        "scikit-fem": getattr(skfem, "__version__", "unknown") if skfem else "not installed",
         "machine": provenance_machine(),
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
 
 
 def code_record(parameters: dict, prov: dict) -> dict:
-    """Name, version, commit and hardware of the implementation a run used (its ``solver`` setting)."""
+    """Name, version, URL, commit and hardware of the implementation a run used (its ``solver``
+    setting): format 2's ``code`` record."""
     solver = str(parameters.get("solver", ""))
     package = solver.split(":")[0].split(".")[0]
     if package in ("", "reference_solver", "reference"):
         name = "lcverify reference_solver" if package else "lcverify"
-        version, commit = __version__, prov.get("git_commit", "unknown")
+        version, commit, url = __version__, prov.get("git_commit", "unknown"), _url("lcverify")
     else:
         from importlib import metadata
 
-        name, commit = package, "unknown"
+        name, commit, url = package, "unknown", _url(package)
         try:
             version = metadata.version(package)
         except metadata.PackageNotFoundError:
             version = "unknown"
-    return {"name": name, "version": version, "commit": commit, "hardware": hardware(prov)}
+    return {"name": name, "version": version, "url": url, "commit": commit, "hardware": hardware()}
 
 
-def hardware(prov: dict | None = None) -> str:
-    """Machine, core count and CPU model (from /proc/cpuinfo where there is one)."""
-    machine = (prov or {}).get("machine") or provenance_machine()
+def _url(package: str) -> str:
+    """The home page an installed package declares, or ''."""
+    from importlib import metadata
+
+    try:
+        meta = metadata.metadata(package)
+    except metadata.PackageNotFoundError:
+        return ""
+    urls = [
+        meta.get("Home-page") or "",
+        *(u.split(",", 1)[-1].strip() for u in meta.get_all("Project-URL") or []),
+    ]
+    return next((u for u in urls if u), "")
+
+
+def hardware() -> dict:
+    """This machine: cores, memory (GiB), CPU model (from /proc where there is one), machine."""
+    model, memory = platform.processor() or platform.machine(), 0.0
     try:
         with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
-            model = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), "")
-    except OSError:
-        model = platform.processor()
-    return f"{machine}; {model}" if model else machine
+            model = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), model)
+        with open("/proc/meminfo", encoding="utf-8", errors="replace") as fh:
+            kib = next((float(ln.split()[1]) for ln in fh if ln.startswith("MemTotal:")), 0.0)
+        memory = kib / 2**20
+    except (OSError, ValueError, IndexError):
+        pass
+    if not memory:
+        try:
+            memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
+        except (ValueError, OSError, AttributeError):
+            memory = 1.0  # unknown: a positive placeholder the schema accepts
+    return {
+        "cores": os.cpu_count() or 1,
+        "memory_gib": round(memory, 2),
+        "cpu": model,
+        "machine": provenance_machine(),
+    }
 
 
 def provenance_machine() -> str:

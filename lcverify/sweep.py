@@ -101,7 +101,7 @@ def run_point(scene_name: str, level: int, overrides: dict, out_dir: str, folder
 
     where = str(Path(out_dir) / folder)
     run = scene.run(level, scene.resolve(overrides), progress=None, workdir=where)
-    run.write(where)
+    scene.stamped(run).write(where)
     remove_checkpoints(where)
     return row(scene, run, overrides, "ran", folder)
 

@@ -16,5 +16,5 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 numpy_version=$("$SYSPY" -c "import numpy; print(numpy.__version__)")
 echo "numpy==$numpy_version" > "$VENV/constraints.txt"
-"$VENV/bin/python" -m pip install --quiet -c "$VENV/constraints.txt" -e '.[test]'
+"$VENV/bin/python" -m pip install --quiet -c "$VENV/constraints.txt" -e '.[test,reference]'
 "$VENV/bin/python" -c "import dolfinx, lcverify; print('setup-dolfinx: dolfinx', dolfinx.__version__, 'with numpy', __import__('numpy').__version__)"

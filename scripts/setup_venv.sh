@@ -21,7 +21,7 @@ if [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$want" ] && "$VENV/bin/python" -c "
 fi
 echo "setup: installing lcverify and its test tools into $VENV"
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
-"$VENV/bin/python" -m pip install --quiet -e '.[test,lint]'
+"$VENV/bin/python" -m pip install --quiet -e '.[test,lint,reference]'
 # Fast direct solvers: optional; SciPy's SuperLU is always the fallback.
 if "$VENV/bin/python" -m pip install --quiet -e '.[fast]'; then
     echo "setup: PARDISO (pypardiso) installed"

@@ -10,7 +10,6 @@ import pytest
 
 from manufactured import catalogue
 from manufactured.export import export, expressions, sample_points
-from manufactured.numeric import to_numpy
 
 #: agreement asked for, relative to max(|value|, 1) (an identically zero source is round-off in
 #: both); the exported code and the Python callables evaluate the same expressions in another
@@ -19,9 +18,16 @@ RTOL = 1e-12
 
 
 def _reference(name):
+    """The expressions evaluated without common-subexpression elimination (plain lambdify), so
+    that a fault of sympy's cse, which the export and ``to_numpy`` both use, cannot hide."""
+    import sympy as sp
+
+    from manufactured.export import ARGS
+
     exprs, _ = expressions(name)
     pts = sample_points(name)
-    return pts, {k: np.broadcast_to(to_numpy(e)(*pts.T), len(pts)) for k, e in exprs.items()}
+    plain = {k: sp.lambdify(ARGS, e, "numpy", cse=False) for k, e in exprs.items()}
+    return pts, {k: np.broadcast_to(plain[k](*pts.T), len(pts)) for k in exprs}
 
 
 def _agree(name, values):

@@ -14,7 +14,7 @@ STORED = Path(__file__).resolve().parents[1] / "reports" / "data"
 
 
 def _verdicts(capsys):
-    return {o["check"]: o for o in map(json.loads, capsys.readouterr().out.splitlines())}
+    return {o["check"]: o for o in map(json.loads, capsys.readouterr().out.splitlines()) if "check" in o}
 
 
 def _judged(scene, d, capsys):

@@ -50,7 +50,7 @@ def test_known_failures_are_marked_and_explained_and_others_stay_failures():
     cases = (("a", True), ("b", False), ("c", False))
     ok, known, bad = (Verdict("toy", c, 1.0, 0.0, 0.0, p) for c, p in cases)
     assert [toy.status(v) for v in (ok, known, bad)] == ["PASS", "KNOWN FAIL", "**FAIL**"]
-    assert scene_status(toy, [ok, known]) == "PASS (1 known failure)"
+    assert scene_status(toy, [ok, known]) == "KNOWN FAIL (1 of 2 checks; check exits 1)"
     assert scene_status(toy, [ok, known, bad]) == "**FAIL**"
     table = verdict_table([ok, known], toy)
     assert "KNOWN FAIL" in table and "measured: b fails because" in table

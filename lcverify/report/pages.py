@@ -27,7 +27,7 @@ def _run_and_store(name: str, level: int | None, stored: str) -> str:
     lvl = scene.check_level(scene.default_level if level is None else level)
     _fresh(stored)
     run = scene.run(lvl, scene.resolve(scene.report_settings), workdir=stored)
-    _store(run, stored)
+    _store(scene.stamped(run), stored)
     return name
 
 
@@ -59,6 +59,73 @@ def _run_in_workers(names, level, out: Path, jobs: int, progress) -> None:
             name = done.result()
             if progress:
                 progress(f"{name}: done")
+
+
+def write_page(path: Path, scene, run, verdicts, out: Path, reproduce: str, title: str | None = None) -> Path:
+    """One scene's page: what it checks, the cost, the verdicts, its figures, the command."""
+    page = [
+        f"# {title or scene.name}\n",
+        scene.summary + "\n",
+        f"Level {run.level}; cost: {run.cost.dofs} DOFs, {run.cost.steps} steps, "
+        f"{run.cost.newton_iterations} Newton iterations, {run.cost.wall_seconds:.2f} s wall, "
+        f"peak memory {run.cost.peak_memory_mb:.0f} MB (the run's process, from the start of its run).\n",
+        "## Checks\n",
+        verdict_table(verdicts, scene) + "\n",
+    ]
+    if hasattr(scene, "report_section"):
+        page.append(scene.report_section(run, out))
+    page.append(f"\nReproduce: `{reproduce}`\n")
+    path.write_text("\n".join(page))
+    return path
+
+
+def write_report_from(out_dir: str | Path, dirs: list[str], progress=None) -> Path:
+    """Pages for results directories of any code (``lcverify report --from DIR ...``): each is
+    read as hostile input, judged by its scene, drawn, and listed in OUT/summary.md."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, sections = [], []
+    for k, d in enumerate(dirs):
+        run = read_run(d, scenes.names())
+        scene = scenes.get(run.scene)
+        scene.settings_of(run, f"{d}/run.json")
+        scene.check_versions(run, f"{d}/run.json")
+        verdicts = scene.judge(run)
+        folder = out / f"{k:02d}-{run.scene}"  # its own figures/: two runs of one scene side by side
+        (folder / "figures").mkdir(parents=True, exist_ok=True)
+        page = f"{folder.name}/{run.scene}.md"
+        code = f"{run.code.get('name', 'unknown')} {run.code.get('version', '')}".strip()
+        write_page(
+            out / page,
+            scene,
+            run,
+            verdicts,
+            folder,
+            f"lcverify check {run.scene} --from {d}",
+            f"{run.scene}: {d} ({code})",
+        )
+        sections.append(
+            {
+                "results": f"[{d}]({page})",
+                "scene": run.scene,
+                "code": code,
+                "status": scene_status(scene, verdicts),
+                "wall seconds": run.cost.wall_seconds,
+            }
+        )
+        rows += [{"results": d, "check": v.check, "status": scene.status(v)} for v in verdicts]
+        if progress:
+            progress(f"{d}: {scene_status(scene, verdicts)}")
+    lines = [
+        "# lcverify: results judged\n",
+        f"Generated {time.strftime('%Y-%m-%d %H:%M %Z')} by `lcverify report --from`.\n",
+        markdown_table(pd.DataFrame(sections)) + "\n",
+        "## Every check\n",
+        markdown_table(pd.DataFrame(rows)) + "\n",
+    ]
+    summary = out / "summary.md"
+    summary.write_text("\n".join(lines))
+    return summary
 
 
 def write_report(
@@ -94,22 +161,11 @@ def write_report(
         else:
             _fresh(stored)
             run = scene.run(lvl, scene.resolve(scene.report_settings), progress=progress, workdir=str(stored))
-            _store(run, stored)
+            _store(scene.stamped(run), stored)
         verdicts = scene.judge(run)
-        page = [
-            f"# {name}\n",
-            scene.summary + "\n",
-            f"Level {lvl}; cost: {run.cost.dofs} DOFs, {run.cost.steps} steps, "
-            f"{run.cost.newton_iterations} Newton iterations, "
-            f"{run.cost.wall_seconds:.2f} s wall, peak memory {run.cost.peak_memory_mb:.0f} MB.\n",
-            "## Checks\n",
-            verdict_table(verdicts, scene) + "\n",
-        ]
-        if hasattr(scene, "report_section"):
-            page.append(scene.report_section(run, out))
         sets = "".join(f" --set {k}={v}" for k, v in scene.report_settings.items())
-        page.append(f"\nReproduce: `lcverify check {name} --level {lvl}{sets} --json`\n")
-        (out / f"{name}.md").write_text("\n".join(page))
+        reproduce = f"lcverify check {name} --level {lvl}{sets} --json"
+        write_page(out / f"{name}.md", scene, run, verdicts, out, reproduce)
         results[name] = (verdicts, run.cost.wall_seconds)
     for name in scenes.names():  # the scenes not rerun: from their stored runs
         stored = out / "data" / name

@@ -45,9 +45,10 @@ def verdict_table(verdicts, scene=None) -> str:
 
 
 def scene_status(scene, verdicts) -> str:
-    """A scene's line in the summary: PASS, PASS with known failures, or **FAIL**."""
+    """A scene's line in the summary: PASS, KNOWN FAIL (every failure a known one, with its
+    reason on the scene's page; ``lcverify check`` still exits 1), or **FAIL**."""
     marks = [scene.status(v) for v in verdicts]
     if "**FAIL**" in marks:
         return "**FAIL**"
     known = marks.count("KNOWN FAIL")
-    return f"PASS ({known} known failure{'s' if known > 1 else ''})" if known else "PASS"
+    return f"KNOWN FAIL ({known} of {len(marks)} checks; check exits 1)" if known else "PASS"

@@ -101,6 +101,9 @@ class Scene(ABC):
 
     name: str = ""
     summary: str = ""
+    #: raised when what the scene runs or judges changes, so that results of another version are
+    #: refused by ``check --from`` instead of judged by checks they were not made for
+    version: int = 1
     settings: dict[str, Setting] = {}
     max_level: int = 3
     default_level: int = 0
@@ -156,6 +159,38 @@ class Scene(ABC):
     @abstractmethod
     def checks(self, run: Run) -> list[Verdict]:
         """The verdicts on a run (this scene's or another code's, read back from its files)."""
+
+    def versions(self) -> dict:
+        """What a run's verdicts depend on, recorded in run.json's ``versions``: this scene's
+        version, the manufactured catalogue's entries', the suite's."""
+        from lcverify import __version__
+        from manufactured import catalogue
+
+        entries = {name: catalogue.get(name).version for name in catalogue.names()}
+        return {"scene": self.version, "catalogue": entries, "lcverify": __version__}
+
+    def stamped(self, run: Run) -> Run:
+        """``run`` with this scene's :meth:`versions` (before it is written)."""
+        run.versions = self.versions()
+        return run
+
+    def check_versions(self, run: Run, where: str = "run.json") -> None:
+        """Refuse results made by another version of this scene or of a catalogue entry."""
+        if not run.versions:
+            return
+        stored = run.versions.get("scene", self.version)
+        if stored != self.version:
+            raise SettingError(
+                f"{where}: field 'versions.scene': results of version {stored} of scene {self.name!r}, "
+                f"whose checks are now version {self.version}; rerun the scene"
+            )
+        ours = self.versions()["catalogue"]
+        for entry, v in run.versions.get("catalogue", {}).items():
+            if entry in ours and ours[entry] != v:
+                raise SettingError(
+                    f"{where}: field 'versions.catalogue.{entry}': version {v}, the catalogue's is "
+                    f"{ours[entry]}; rerun the scene"
+                )
 
     def settings_of(self, run: Run, where: str = "run.json") -> dict[str, Any]:
         """The scene's settings as ``run`` records them (run.json's ``parameters``), each

@@ -434,6 +434,8 @@ class Retraction(Scene):
         from lcverify.report.tables import markdown_table
 
         obs = run.observables
+        if "D_theory" not in obs:  # another code's results: the suite's decay time from their first D
+            obs = self._with_theory(obs, float(obs.D.iloc[0]), self.reference_time(run)[0])
         fig, ax = plt.subplots(figsize=(5.2, 4.0), dpi=110)
         for (label, table), marker in zip(self.shape_tables(run), "os"):
             ax.semilogy(table.t, table.D.abs(), marker + "-", ms=3, label=f"computed, {label}")

@@ -153,6 +153,12 @@ class ManufacturedScene(Scene):
     def expected_time_order(case: str) -> int:
         return 1 if (case.startswith("BDF1") or case.endswith("segregated")) else 2
 
+    def expected_order(self, case: str, field: str, norm: str):
+        """The order a ladder is judged against (None for a field without a claim)."""
+        if case.startswith("BDF"):
+            return self.expected_time_order(case)
+        return self.space_orders.get((field, norm))
+
     def check_names(self, settings):
         cases = self.configs(settings["configs"])
         if settings["temporal"]:
@@ -272,7 +278,9 @@ class ManufacturedScene(Scene):
 
         table = run.tables["convergence"]
         main = table[table.case.isin(["all"] + [name for _, _, name in self.temporal_cases()])]
-        fig = convergence_figure(main, out_dir / "figures" / f"{self.name}.png", self.name)
+        fig = convergence_figure(
+            main, out_dir / "figures" / f"{self.name}.png", self.name, self.expected_order
+        )
         front = main[main.case == "all"]
         if len(self.couplings) > 1:  # the schemes side by side: one line per (scheme, field), L2
             timed = main[(main.case != "all") & (main.norm == "L2") & main.field.isin(["v", "phi", "Q"])]
