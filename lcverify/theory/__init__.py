@@ -1,7 +1,10 @@
 """Reference values from theory, each with its derivation: small-deformation drop retraction
 (:mod:`retraction`), the +-1/2 defect pair (:mod:`defects`), the Saturn ring of a small
-particle (:mod:`saturn`) and a uniform nematic in shear (:mod:`shear`)."""
+particle (:mod:`saturn`), a uniform nematic in shear (:mod:`shear`), and the sharp-interface
+D(t) of a relaxing drop at large deformation (:mod:`sharp_drop`, a stored boundary-integral
+solution)."""
 
+from lcverify.theory import sharp_drop
 from lcverify.theory.defects import defect_pair_rate
 from lcverify.theory.retraction import (
     GEOMETRIES,
