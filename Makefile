@@ -17,7 +17,7 @@ slow: setup
 	$(PY) -m pytest -m slow
 
 lint: setup
-	$(VENV)/bin/ruff check lcverify manufactured reference_solver tests benchmarks
+	$(VENV)/bin/ruff check lcverify reference_solver tests benchmarks scripts
 
 benchmark: setup
 	$(PY) -m pytest benchmarks --benchmark-only -o addopts=""

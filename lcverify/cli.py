@@ -159,7 +159,7 @@ def cmd_check(args) -> int:
 
 
 def cmd_mms_export(args) -> int:
-    from manufactured.export import export
+    from lcverify.manufactured.export import export
 
     usable(args.out)
     for path in export(args.name, args.lang, args.out):

@@ -160,6 +160,15 @@ class ScalarProblem:
 
 @dataclass(frozen=True)
 class ScalarResult:
+    """What a scalar solve returns, measured by the implementation at ``t_end``.
+
+    ``l2_error``: ||u_h - u||_L2; ``h1_error``: the H1 *seminorm* ||grad(u_h - u)||_L2; both
+    over the domain, weighted by 2 pi r in the axisymmetric geometry (dV = 2 pi r dr dz).
+    ``h``: the domain's side over ``cells_per_side`` (the ladder's abscissa); ``dofs``: unknowns
+    of the discrete problem; ``steps``: time steps taken (0 for a steady problem);
+    ``linear_solver``: the name of the linear solver used (free text, recorded in run.json).
+    """
+
     l2_error: float
     h1_error: float
     dofs: int
@@ -205,6 +214,11 @@ class CoupledProblem:
 
 @dataclass(frozen=True)
 class CoupledResult:
+    """What a coupled solve returns: ``errors`` maps (field, norm) -> error at ``t_end``, with
+    norm "L2" or "H1" (the seminorm), measured as :class:`CoupledProblem` says (2 pi r weights
+    in the axisymmetric geometry); ``h`` the side over the cells per side; the costs as in
+    :class:`ScalarResult`, plus Newton iterations and wall seconds."""
+
     errors: dict  # (field, norm) -> error
     dofs: int
     h: float

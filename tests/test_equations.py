@@ -1,7 +1,7 @@
 """The equations of lcverify.model.equations through the solvers' reduction.
 
 Each equation is evaluated twice on the same manufactured fields: on the 3D Cartesian lift
-(sympy, :mod:`manufactured.geometry`, read back in the reduced frame) and on the reduced 3D
+(sympy, :mod:`lcverify.manufactured.geometry`, read back in the reduced frame) and on the reduced 3D
 tensors a finite-element backend builds from the fields' values and (x0, x1)-derivatives
 (``reference_solver.common.reduced``, with the axisymmetric hoop entries). Both R and the flux
 must agree: a wrong hoop entry or a frame mix-up in the reduction fails here, whatever the
@@ -15,13 +15,13 @@ import pytest
 import sympy as sp
 
 from lcverify import model as m
+from lcverify.manufactured import calculus as C
+from lcverify.manufactured import catalogue
+from lcverify.manufactured.calculus import TIME
+from lcverify.manufactured.geometry import S0, S1, resolve_geometry
 from lcverify.model import equations
 from lcverify.model.algebra import sympy_algebra
 from lcverify.model.terms import Terms
-from manufactured import calculus as C
-from manufactured import catalogue
-from manufactured.calculus import TIME
-from manufactured.geometry import S0, S1, resolve_geometry
 from reference_solver.common import reduced
 
 POINTS = (np.array([0.23, 0.61, 0.87]), np.array([0.31, 0.52, 0.74]), 0.4)

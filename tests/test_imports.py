@@ -1,5 +1,5 @@
-"""The package's import structure: no import cycle, and the suite
-(``lcverify``, ``manufactured``) never imports a solver module (``reference_solver``); an
+"""The package's import structure: no import cycle, and the suite (``lcverify``, with its
+catalogue ``lcverify.manufactured``) never imports a solver module (``reference_solver``); an
 implementation is named as ``package.module:callable`` and loaded at run time."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("lcverify", "manufactured", "reference_solver")
-SUITE = ("lcverify", "manufactured")
+PACKAGES = ("lcverify", "reference_solver")
+SUITE = ("lcverify",)
 
 
 def _module_name(path: Path) -> str:

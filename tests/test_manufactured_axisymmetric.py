@@ -9,11 +9,11 @@ Fields are rotated about the axis, differentiated in 3D Cartesian coordinates an
 import pytest
 import sympy as sp
 
+from lcverify.manufactured import calculus as C
+from lcverify.manufactured import cylindrical as cyl
+from lcverify.manufactured.geometry import AXISYMMETRIC as A
+from lcverify.manufactured.geometry import S0, S1
 from lcverify.model import axisymmetric as ax
-from manufactured import calculus as C
-from manufactured import cylindrical as cyl
-from manufactured.geometry import AXISYMMETRIC as A
-from manufactured.geometry import S0, S1
 
 r, z = S0, S1
 SCALARS = [sp.cos(r**2) * sp.exp(z), (1 + r**2) * sp.sin(z) + r**4 * z**2]

@@ -9,12 +9,12 @@ import pytest
 import sympy as sp
 
 from lcverify import model as m
-from manufactured import catalogue
-from manufactured import cylindrical as cyl
-from manufactured.calculus import TIME
-from manufactured.geometry import S0, S1
-from manufactured.numeric import to_numpy
-from manufactured.sources import Fields, Switches, diffusion_source, sources
+from lcverify.manufactured import catalogue
+from lcverify.manufactured import cylindrical as cyl
+from lcverify.manufactured.calculus import TIME
+from lcverify.manufactured.geometry import S0, S1
+from lcverify.manufactured.numeric import to_numpy
+from lcverify.manufactured.sources import Fields, Switches, diffusion_source, sources
 
 C0 = m.preset("qiu2021-planar").coefficients().with_(eps=0.3, gamma=0.05, Gamma=1.5, W=0.2, g=2.0)
 x, y = S0, S1

@@ -8,8 +8,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from manufactured import catalogue
-from manufactured.export import export, expressions, sample_points
+from lcverify.manufactured import catalogue
+from lcverify.manufactured.export import export, expressions, sample_points
 
 #: agreement asked for, relative to max(|value|, 1) (an identically zero source is round-off in
 #: both); the exported code and the Python callables evaluate the same expressions in another
@@ -22,7 +22,7 @@ def _reference(name):
     that a fault of sympy's cse, which the export and ``to_numpy`` both use, cannot hide."""
     import sympy as sp
 
-    from manufactured.export import ARGS
+    from lcverify.manufactured.export import ARGS
 
     exprs, _ = expressions(name)
     pts = sample_points(name)

@@ -20,7 +20,7 @@ SOLVER_MODULES = (
     "reference_solver.skfem.full_model",
     "reference_solver.skfem.nematic_drop",
     "reference_solver.skfem.saturn",
-    "manufactured.sources",
+    "lcverify.manufactured.sources",
 )
 
 

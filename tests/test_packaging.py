@@ -80,3 +80,12 @@ def test_every_option_has_help():
 
     missing = [f"{path} {a.dest}" for path, a in walk(build_parser(), "lcverify") if not a.help]
     assert not missing, missing
+
+
+def test_the_protocol_page_is_written_from_the_code():
+    from pathlib import Path
+
+    from lcverify.protocol_doc import text
+
+    page = Path(__file__).resolve().parent.parent / "docs" / "protocol.md"
+    assert page.read_text() == text(), "rerun: python -m lcverify.protocol_doc > docs/protocol.md"

@@ -11,7 +11,7 @@ Physical components, frame (r, z, theta), gradient first: ``G[i][j] = d_i u_j``.
 * div u = d_r u_r + u_r/r + d_z u_z.
 
 The weak forms are weighted by r (dV = 2 pi r dr dz). tests/test_manufactured_axisymmetric.py
-checks each entry against the Cartesian route of :mod:`manufactured.geometry`.
+checks each entry against the Cartesian route of :mod:`lcverify.manufactured.geometry`.
 """
 
 from __future__ import annotations

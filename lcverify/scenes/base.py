@@ -164,7 +164,7 @@ class Scene(ABC):
         """What a run's verdicts depend on, recorded in run.json's ``versions``: this scene's
         version, the manufactured catalogue's entries', the suite's."""
         from lcverify import __version__
-        from manufactured import catalogue
+        from lcverify.manufactured import catalogue
 
         entries = {name: catalogue.get(name).version for name in catalogue.names()}
         return {"scene": self.version, "catalogue": entries, "lcverify": __version__}

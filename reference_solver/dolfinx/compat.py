@@ -123,8 +123,8 @@ def newton_solver(comm, F, U, bcs, rtol=1e-10, atol=1e-12, max_it=25, criterion=
 def as_ufl(fn, x, t):
     """A manufactured callable (lcverify's ``to_numpy``, which keeps its sympy expression) as a
     UFL expression of the spatial coordinate x and the time constant t (:func:`sympy_to_ufl`)."""
-    from manufactured.calculus import TIME
-    from manufactured.geometry import S0, S1
+    from lcverify.manufactured.calculus import TIME
+    from lcverify.manufactured.geometry import S0, S1
 
     expr = getattr(fn, "expr", None)
     if expr is None:

@@ -2,7 +2,7 @@ r"""mms-chns-planar, mms-chns-axi: the Newtonian two-phase model by manufactured
 
 Equations (9), (10), (16)-(18) of Qiu, Feng & Loudet (2021) without the nematic phase: Cahn-
 Hilliard for (phi, mu), Navier-Stokes with interpolated density and viscosity, the Korteweg
-force mu grad phi and gravity. Sources from ``manufactured.sources`` (the Cartesian route) for
+force mu grad phi and gravity. Sources from ``lcverify.manufactured.sources`` (the Cartesian route) for
 the catalogue sets ``chns-*`` (spatial: linear in t, BDF-exact) and ``chns-*-time`` (temporal:
 Taylor-Hood/P2-exact polynomials in space, mu given as an auxiliary field).
 

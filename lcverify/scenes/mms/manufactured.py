@@ -32,10 +32,10 @@ def problem_data(solution: str, coefficients, terms: Terms):
     Fields absent from the solution are absent from the dicts; mu and H come from eqs. (10)
     and (12) unless the solution gives them.
     """
-    from manufactured import catalogue
-    from manufactured.geometry import S0, S1
-    from manufactured.numeric import to_numpy
-    from manufactured.sources import sources
+    from lcverify.manufactured import catalogue
+    from lcverify.manufactured.geometry import S0, S1
+    from lcverify.manufactured.numeric import to_numpy
+    from lcverify.manufactured.sources import sources
 
     sol = catalogue.get(solution)
     f = sol.fields

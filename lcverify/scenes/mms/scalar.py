@@ -42,10 +42,10 @@ TIME_EXPECTED = {
 
 @functools.lru_cache
 def _callables(solution_name: str, kappa: float, transient: bool):
-    from manufactured import catalogue
-    from manufactured.geometry import S0, S1
-    from manufactured.numeric import to_numpy
-    from manufactured.sources import diffusion_source
+    from lcverify.manufactured import catalogue
+    from lcverify.manufactured.geometry import S0, S1
+    from lcverify.manufactured.numeric import to_numpy
+    from lcverify.manufactured.sources import diffusion_source
 
     sol = catalogue.get(solution_name)
     source = to_numpy(diffusion_source(sol.u, kappa, sol.geometry, transient))

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from manufactured.calculus import X, Y, Z
+from lcverify.manufactured.calculus import X, Y, Z
 
 #: Coordinates of the reduced 2D domain: (x, y) planar, (r, z) axisymmetric.
 S0, S1 = sp.symbols("s0 s1", real=True)

@@ -1,6 +1,6 @@
 """Strong forms in cylindrical coordinates, written by hand from the textbook formulas.
 
-An independent derivation, used only to test the Cartesian route of :mod:`manufactured.geometry`
+An independent derivation, used only to test the Cartesian route of :mod:`lcverify.manufactured.geometry`
 (and through it every reduced operator a solver uses). Axisymmetric, no swirl; coordinates
 (r, z) = (S0, S1).
 """
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from manufactured.geometry import S0, S1
+from lcverify.manufactured.geometry import S0, S1
 
 r, z = S0, S1
 

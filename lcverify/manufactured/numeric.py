@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from manufactured.calculus import TIME
-from manufactured.geometry import S0, S1
+from lcverify.manufactured.calculus import TIME
+from lcverify.manufactured.geometry import S0, S1
 
 
 def to_numpy(expr):

@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from manufactured.calculus import TIME as t
-from manufactured.geometry import S0, S1
-from manufactured.sources import Fields
+from lcverify.manufactured.calculus import TIME as t
+from lcverify.manufactured.geometry import S0, S1
+from lcverify.manufactured.sources import Fields
 
 pi = sp.pi
 

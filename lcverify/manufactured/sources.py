@@ -12,7 +12,7 @@ fields (Qiu, Feng & Loudet 2021):
 
 A solver that solves R(u_h) = f with f = R(u_manufactured) has u_manufactured as its exact
 solution. Fields are given in the reduced 2D components of a geometry
-(:mod:`manufactured.geometry`), lifted to 3D, differentiated there and read back, so a reduced
+(:mod:`lcverify.manufactured.geometry`), lifted to 3D, differentiated there and read back, so a reduced
 form is never the source of its own test.
 """
 
@@ -23,11 +23,11 @@ from dataclasses import dataclass
 import sympy as sp
 
 from lcverify import model as m
+from lcverify.manufactured import calculus as C
+from lcverify.manufactured.geometry import resolve_geometry
 from lcverify.model import equations
 from lcverify.model.algebra import sympy_algebra
 from lcverify.model.terms import Terms
-from manufactured import calculus as C
-from manufactured.geometry import resolve_geometry
 
 #: The term switches of lcverify.model.terms, under the name the manufactured API uses.
 Switches = Terms

@@ -11,7 +11,7 @@
 - ``DIR/NAME.md``: the names, what each function is, the coefficients used.
 
 The exact fields are the catalogue's (mu and H from eqs. (10) and (12) where the entry does not
-give them); the sources are those of :mod:`manufactured.sources` with the coefficients and term
+give them); the sources are those of :mod:`lcverify.manufactured.sources` with the coefficients and term
 switches of the scene that uses the entry (``mms-chns-*``, ``mms-q-*``, ``mms-full-*``, or
 kappa = 1 for the scalar scenes), i.e. what that scene's solver is given. Names: ``v_0``, ``p``,
 ``phi``, ``mu``, ``Q_k`` (the reduced components, in the catalogue's order), ``H_k``, and
@@ -27,9 +27,9 @@ import numpy as np
 import sympy as sp
 
 from lcverify.errors import SettingError
-from manufactured import catalogue
-from manufactured.calculus import TIME
-from manufactured.geometry import S0, S1
+from lcverify.manufactured import catalogue
+from lcverify.manufactured.calculus import TIME
+from lcverify.manufactured.geometry import S0, S1
 
 LANGUAGES = {"c": ".c", "fortran": ".f90", "julia": ".jl", "python": ".py"}
 ARGS = (S0, S1, TIME)
@@ -76,7 +76,7 @@ def _scene_using(name: str):
 def expressions(name: str) -> tuple[dict[str, sp.Expr], str]:
     """{function name: sympy expression of (s0, s1, t)} for entry ``name``, and a line on the
     coefficients used."""
-    from manufactured.sources import diffusion_source, sources
+    from lcverify.manufactured.sources import diffusion_source, sources
 
     if name not in catalogue.names():
         raise SettingError(f"manufactured solution {name!r}: must be one of {catalogue.names()}")
@@ -197,7 +197,7 @@ def export(name: str, lang: str, out_dir) -> list[Path]:
     """Write NAME.<ext>, NAME-values.csv and NAME.md into ``out_dir``; their paths."""
     if lang not in LANGUAGES:
         raise SettingError(f"--lang {lang!r}: must be one of {sorted(LANGUAGES)}")
-    from manufactured.numeric import to_numpy
+    from lcverify.manufactured.numeric import to_numpy
 
     exprs, what = expressions(name)
     out = Path(out_dir)
@@ -220,6 +220,6 @@ def export(name: str, lang: str, out_dir) -> list[Path]:
         f"Functions of (s0, s1, t) in `{code.name}`, prefixed `{name.replace('-', '_')}_`: "
         + ", ".join(f"`{k}`" for k in exprs)
         + f".\n\n`{values.name}`: each at sample points, 17 significant digits.\n\n"
-        "Written by `lcverify mms export` (manufactured/export.py).\n"
+        "Written by `lcverify mms export` (lcverify/manufactured/export.py).\n"
     )
     return [code, values, readme]
