@@ -8,10 +8,12 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
-def _pytest(tmp_path, *args):
-    env = {**os.environ, "PYTHONPATH": str(HERE) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+def _pytest(tmp_path, *args, path=HERE, cache=False):
+    """pytest in ``tmp_path`` with ``path`` importable; its exit status and output."""
+    env = {**os.environ, "PYTHONPATH": str(path) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    flags = [] if cache else ["-p", "no:cacheprovider"]
     proc = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args],
+        [sys.executable, "-m", "pytest", "-q", *flags, *args],
         cwd=tmp_path,
         env=env,
         capture_output=True,
@@ -82,17 +84,7 @@ def _outside(tmp_path, *args, cache=True):
     pkg = tmp_path / "mysolver"
     pkg.mkdir(exist_ok=True)
     (pkg / "__init__.py").write_text(OUTSIDE)
-    env = {**os.environ, "PYTHONPATH": str(tmp_path)}
-    flags = [] if cache else ["-p", "no:cacheprovider"]
-    proc = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-rA", *flags, *args],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    return proc.returncode, proc.stdout + proc.stderr
+    return _pytest(tmp_path, "-rA", *args, path=tmp_path, cache=cache)
 
 
 def test_an_outside_p1_planar_solver_gets_its_scenes_only_and_lf_reruns_the_failure(tmp_path):
