@@ -68,7 +68,7 @@ def write_page(path: Path, scene, run, verdicts, out: Path, reproduce: str, titl
         scene.summary + "\n",
         f"Level {run.level}; cost: {run.cost.dofs} DOFs, {run.cost.steps} steps, "
         f"{run.cost.newton_iterations} Newton iterations, {run.cost.wall_seconds:.2f} s wall, "
-        f"peak memory {run.cost.peak_memory_mb:.0f} MB (the run's process, from the start of its run).\n",
+        f"peak memory {run.cost.peak_memory_mb:.0f} MB ({memory_note(run)}).\n",
         "## Checks\n",
         verdict_table(verdicts, scene) + "\n",
     ]
@@ -77,6 +77,16 @@ def write_page(path: Path, scene, run, verdicts, out: Path, reproduce: str, titl
     page.append(f"\nReproduce: `{reproduce}`\n")
     path.write_text("\n".join(page))
     return path
+
+
+def memory_note(run) -> str:
+    """What the peak memory of ``run`` is: its own (format 2 runs, VmHWM reset at the run's
+    start) or, for runs stored in the earlier format, the lifetime maximum of the process."""
+    if not str(run.code.get("name", "")).startswith("lcverify"):
+        return "as the implementation measured it"
+    if run.versions:
+        return "the run's own: its process's peak from the start of the run"
+    return "the lifetime maximum of the process that ran it: a run stored in format 1"
 
 
 def write_report_from(out_dir: str | Path, dirs: list[str], progress=None) -> Path:
