@@ -23,6 +23,7 @@ import pandas as pd
 
 from lcverify import theory
 from lcverify.protocol import RetractionProblem
+from lcverify.report.tables import markdown_table
 from lcverify.scenes.drops.retraction import mobility
 from reference_solver.skfem.drop import solve_retraction
 
@@ -83,7 +84,7 @@ def main(geometry: str) -> None:
     )
     print("|---|---|---|---|---|---|---|---|")
     print("\n".join(lines))
-    print(out.to_markdown(index=False) if hasattr(out, "to_markdown") else out)
+    print(markdown_table(out))
     print(f"wrote {path}")
 
 
