@@ -9,7 +9,7 @@ the two rows of one run is the figure (benchmarks/README.md).
 import pytest
 
 from lcverify.protocol import RetractionProblem
-from reference_solver.skfem.drop import DropOptions, solve_retraction
+from reference_solver.skfem.drop import solve_retraction
 
 #: a planar retraction like the scene's level 0 (cahn 0.04 with its mobility 4e-5 (0.04/0.02)^2,
 #: lambda = 1, D0 = 0.05, rtol 2.5e-4), to t = 2 only, on one cell per eps
@@ -20,7 +20,7 @@ PROBLEM = RetractionProblem("planar", 0.05, 1.0, 0.04, 1.6e-4, 0.0, 2.0, (), 10.
 def test_checkpoint_cost(benchmark, tmp_path, every):
     def run():
         path = None if every is None else str(tmp_path / "ckpt.npz")
-        table, cost = solve_retraction(PROBLEM, DropOptions(), checkpoint=path, checkpoint_every=every or 10)
+        table, cost = solve_retraction(PROBLEM, checkpoint=path, checkpoint_every=every or 10)
         for f in tmp_path.glob("ckpt*.npz"):
             f.unlink()  # every round from the start
         return cost
