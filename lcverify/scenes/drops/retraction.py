@@ -125,6 +125,12 @@ def _rung_row(cahn, cells_per_eps, costs, fits, tau, wall) -> dict:
     return row
 
 
+def _cahn_text(run) -> str:
+    """The Cahn number a run used, as its results state it (``cahn_used``, else ``cahn``)."""
+    cahn = run.parameters.get("cahn_used", run.parameters.get("cahn"))
+    return f"cahn {cahn:g}" if isinstance(cahn, (int, float)) else "cahn not stated"
+
+
 def worst_verdicts(per_shape, shapes) -> list:
     """Check by check, the verdict with the largest value over the shapes' runs (the label of
     its run added to the detail where there are several)."""
@@ -393,7 +399,7 @@ class Retraction(Scene):
                 measured,
                 tau,
                 RATE_TOL,
-                f"cahn {run.parameters.get('cahn_used', math.nan):g}: {how} on t in "
+                f"{_cahn_text(run)}: {how} on t in "
                 f"[{lo:g}, {hi:g}] tau; relative error {abs(measured / tau - 1):.3%}{stated}",
             ),
             self.verdict(
