@@ -89,3 +89,9 @@ def test_the_protocol_page_is_written_from_the_code():
 
     page = Path(__file__).resolve().parent.parent / "docs" / "protocol.md"
     assert page.read_text() == text(), "rerun: python -m lcverify.protocol_doc > docs/protocol.md"
+
+
+def test_one_way_to_name_an_implementation_for_set_solver():
+    """--set solver= takes a solving function, a factory and an entry-point name alike."""
+    for spec in ("reference_solver.skfem.scalar:solve", "reference_solver:make_solver", "reference"):
+        assert main(["check", "mms-poisson-planar", "--set", f"solver={spec}", "--quiet"]) == 0, spec
