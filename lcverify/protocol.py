@@ -57,15 +57,17 @@ def load(path, kind: str | None = None) -> Callable:
 
 
 def _is_factory(obj) -> bool:
-    """A callable that takes no required argument (a solver takes the problem)."""
+    """A callable that takes no positional argument it needs: a solver takes the problem, and a
+    wrapper of a solver (``*args``) is a solver too."""
     import inspect
 
     try:
         params = inspect.signature(obj).parameters.values()
     except (TypeError, ValueError):
         return False
+    positional = (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
     return not any(
-        p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) for p in params
+        p.kind == p.VAR_POSITIONAL or (p.default is p.empty and p.kind in positional) for p in params
     )
 
 

@@ -95,3 +95,14 @@ def test_one_way_to_name_an_implementation_for_set_solver():
     """--set solver= takes a solving function, a factory and an entry-point name alike."""
     for spec in ("reference_solver.skfem.scalar:solve", "reference_solver:make_solver", "reference"):
         assert main(["check", "mms-poisson-planar", "--set", f"solver={spec}", "--quiet"]) == 0, spec
+
+
+def test_a_wrapped_solver_is_not_taken_for_a_factory():
+    """A solver wrapped as ``f(*args, **kwargs)`` (as the planted errors wrap them) is a solver."""
+    from lcverify.protocol import load
+
+    def wrapped(*args, **kwargs):
+        return args
+
+    assert load(wrapped, "retraction") is wrapped
+    assert load("reference_solver:make_solver", "scalar").__name__ == "solve_scalar"
