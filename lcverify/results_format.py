@@ -453,13 +453,12 @@ def _code(path, code, fmt: str) -> dict:
             raise refuse(
                 path, f"field 'code.{key}'", f"missing (format {FORMAT} requires {list(CODE_REQUIRED)})"
             )
-    for key in ("name", "version", "url", "commit"):
-        if key in code and not isinstance(code[key], str) or key in ("name", "version") and not code[key]:
-            raise refuse(
-                path,
-                f"field 'code.{key}'",
-                "must be a non-empty string" if key in ("name", "version") else "must be a string",
-            )
+    for key in ("name", "version"):
+        if not isinstance(code[key], str) or not code[key]:
+            raise refuse(path, f"field 'code.{key}'", "must be a non-empty string")
+    for key in ("url", "commit"):
+        if key in code and not isinstance(code[key], str):
+            raise refuse(path, f"field 'code.{key}'", "must be a string")
     hw = code["hardware"]
     if not isinstance(hw, dict):
         raise refuse(path, "field 'code.hardware'", "must be an object {cores, memory_gib, cpu}")

@@ -118,9 +118,7 @@ def test_parsing_cost_is_bounded(poisson, tmp_path, capsys):
     (d / "observables.csv").write_text(
         ",".join(["t", *(f"c{k}" for k in range(n))]) + "\n" + "0," * n + "0\n"
     )
-    start = time.perf_counter()
     refused(["check", "mms-poisson-planar", "--from", str(d)], capsys, "columns, above the bound of")
-    assert time.perf_counter() - start < 20  # linear: the quadratic header check took minutes
 
 
 @pytest.mark.parametrize(

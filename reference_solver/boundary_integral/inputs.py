@@ -19,13 +19,20 @@ def _real(name, value) -> float:
     return float(value)
 
 
+def _in_range(name: str, value, lo: float, hi: float, low_open: bool = False) -> float:
+    """``value`` as a finite float in [lo, hi] ((lo, hi) with ``low_open``), else a ValueError
+    naming ``name`` and the interval."""
+    x = _real(name, value)
+    inside = (lo < x < hi) if low_open else (lo <= x <= hi)
+    if not (math.isfinite(x) and inside):
+        interval = f"({lo:g}, {hi:g})" if low_open else f"[{lo:g}, {hi:g}]"
+        raise ValueError(f"{name} = {value!r} is out of range: must be in {interval}")
+    return x
+
+
 def check_viscosity_ratio(value) -> float:
     """lam = eta_drop / eta_host as a float; ValueError unless finite and in [0.1, 10]."""
-    lam = _real("viscosity_ratio", value)
-    lo, hi = LAMBDA_RANGE
-    if not (math.isfinite(lam) and lo <= lam <= hi):
-        raise ValueError(f"viscosity_ratio = {value!r} is out of range: must be in [{lo}, {hi}]")
-    return lam
+    return _in_range("viscosity_ratio", value, *LAMBDA_RANGE)
 
 
 def check_geometry(value) -> str:
@@ -49,19 +56,12 @@ def check_n_points(value, geometry: str) -> int:
 
 def check_D0(value) -> float:
     """The initial deformation; ValueError unless finite and in (-0.5, 0.5)."""
-    D0 = _real("D0", value)
-    if not (math.isfinite(D0) and -0.5 < D0 < 0.5):
-        raise ValueError(f"D0 = {value!r} is out of range: must be in (-0.5, 0.5)")
-    return D0
+    return _in_range("D0", value, -0.5, 0.5, low_open=True)
 
 
 def check_rtol(value) -> float:
     """The integrator's relative tolerance; ValueError outside RTOL_RANGE."""
-    rtol = _real("rtol", value)
-    lo, hi = RTOL_RANGE
-    if not (math.isfinite(rtol) and lo <= rtol <= hi):
-        raise ValueError(f"rtol = {value!r} is out of range: must be in [{lo:g}, {hi:g}]")
-    return rtol
+    return _in_range("rtol", value, *RTOL_RANGE)
 
 
 def check_times(value) -> np.ndarray:
