@@ -47,6 +47,8 @@ SATURN = "saturn-ring"  # ~85 s
 SHEAR_UNIFORM = "shear-uniform"  # ~40 s
 DEFECTS = "defect-annihilation"  # ~45 s
 BACKFLOW = "defect-annihilation-backflow"  # ~120 s
+#: the same pair on the periodic box, judged against the spectral reference too, ~150 s
+BACKFLOW_PERIODIC = "defect-annihilation-backflow-periodic"
 OVERSHOOT = "hard-phi-overshoot"  # ~60 s
 RATIOS = "hard-density-viscosity-ratio"  # ~30 s
 LARGE_STEPS = "hard-large-steps"  # ~30 s
@@ -64,7 +66,6 @@ MMS_FULL = "mms-full-planar"  # ~80 s
 #: planned benchmarks (open issues) that should catch what today's suite cannot
 ANCHORING_SCALING = "anchoring-scaling (sharp-interface anchoring torque, planned)"
 SHEAR_FLOW = "shear-flow (Leslie angle, Couette profiles, Miesowicz viscosities, planned)"
-DEFECTS_SPECTRAL = "defect-annihilation against the spectral reference (planned)"
 SATURN_EXACT = "saturn-ring against published LdG radii and open-Qmin (planned)"
 BOUNDARY_INTEGRAL = "retraction against the boundary-integral reference at viscosity ratio != 1 (planned)"
 SEDIMENTATION = "a buoyant drop against Hadamard-Rybczynski (not planned yet)"
@@ -246,7 +247,7 @@ CATALOGUE: tuple[Mutant, ...] = (
         "S of eq. (15) without its xi terms while the stress of eq. (21) keeps them",
         (edit(f"{NEMATIC}:corotation", ("a = concentration * c.xi", "a = 0.0 * concentration * c.xi")),),
         (SHEAR_UNIFORM, BACKFLOW, MMS_Q),
-        (ENERGY_Q_FLOW,),
+        (ENERGY_Q_FLOW, BACKFLOW_PERIODIC),
         catcher=SHEAR_FLOW,
     ),
     M(
@@ -258,7 +259,7 @@ CATALOGUE: tuple[Mutant, ...] = (
             edit(f"{NEMATIC}:nematic_stress", ("xi, L1 = c.xi, c.L1", "xi, L1 = 0.0, c.L1")),
         ),
         (SHEAR_UNIFORM, ENERGY_Q_FLOW),
-        (BACKFLOW, SEED_HOMEOTROPIC),
+        (BACKFLOW, BACKFLOW_PERIODIC, SEED_HOMEOTROPIC),
         catcher=SHEAR_FLOW,
     ),
     M(
@@ -287,16 +288,15 @@ CATALOGUE: tuple[Mutant, ...] = (
         "the distortion (Ericksen) stress +(1-phi)/2 L1 d_iQ:d_jQ instead of minus (eq. 21)",
         (edit(f"{NEMATIC}:nematic_stress", ("+ L1 * E[i][j])", "- L1 * E[i][j])")),),
         (BACKFLOW,),
-        (ENERGY_Q_FLOW, MMS_FULL),
+        (BACKFLOW_PERIODIC, ENERGY_Q_FLOW, MMS_FULL),
     ),
     M(
         "ericksen-L1-doubled-in-stress",
         MODEL,
         "2 L1 in the Ericksen stress of eq. (21) only (H keeps L1)",
         (edit(f"{NEMATIC}:nematic_stress", ("+ L1 * E[i][j])", "+ 2.0 * L1 * E[i][j])")),),
-        (ENERGY_Q_FLOW,),
+        (ENERGY_Q_FLOW, BACKFLOW_PERIODIC),
         (BACKFLOW, MMS_FULL),
-        catcher=DEFECTS_SPECTRAL,
     ),
     M(
         "antisymmetric-stress-dropped",

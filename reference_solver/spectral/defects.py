@@ -38,8 +38,10 @@ import math
 import time
 
 import numpy as np
+import pandas as pd
 from scipy.optimize import brentq
 
+from lcverify.scenes.nematic.defect_reference import crossing
 from reference_solver.spectral import qtensor as qt
 from reference_solver.spectral.grid import Grid
 from reference_solver.spectral.integrator import integrate
@@ -157,15 +159,6 @@ class PairTracker:
         return float(t_ann), 0.5 * (last["x_minus"] + last["x_plus"])
 
 
-def _crossing(t: np.ndarray, d: np.ndarray, level: float) -> float:
-    """The first time d(t) falls to ``level``, linear between rows (nan if it never does)."""
-    below = np.nonzero(d <= level)[0]
-    if not below.size or below[0] == 0:
-        return math.nan
-    i = below[0]
-    return float(t[i - 1] + (d[i - 1] - level) / (d[i - 1] - d[i]) * (t[i] - t[i - 1]))
-
-
 def approach(rows: list[dict], d0: float) -> dict:
     """Mean core speeds over d/d0 in WINDOW, d(d^2)/dt and the linearity of d^2(t) there (the
     scene's lcverify.scenes.nematic.defect_annihilation.approach, except that the window's ends
@@ -174,7 +167,7 @@ def approach(rows: list[dict], d0: float) -> dict:
     t = np.array([r["t"] for r in rows])
     d = np.array([r["d"] for r in rows])
     inside = (d >= lo * d0) & (d <= hi * d0)
-    t1, t2 = _crossing(t, d, hi * d0), _crossing(t, d, lo * d0)
+    t1, t2 = crossing(t, d, hi * d0), crossing(t, d, lo * d0)
     if inside.sum() < 4 or not (math.isfinite(t1) and math.isfinite(t2)):
         return {"points": int(inside.sum())}
     xp = np.interp([t1, t2], t, [r["x_plus"] for r in rows])
@@ -279,3 +272,80 @@ def run_pair(
         "steps": coarse_steps,
         "wall_seconds": time.perf_counter() - start,
     }
+
+
+# --- the scene's protocol ------------------------------------------------------------------------
+
+#: the fixed step per unit of the problem's rtol (rtol 1e-3: dt = 0.1, where t_ann changes by
+#: 5.6e-5 on halving; docs/spectral_solver.md, table "PAIR_DT")
+STEP_PER_RTOL = 100.0
+#: with inertia, the explicit Q-v coupling holds for dt <= 0.1 (h / INERTIAL_H)^2, h the node
+#: spacing (dt = 0.1 holds on 96^2 nodes of the d0 = 10 box, h = 0.625; 0.05 on 144^2)
+INERTIAL_H = 0.625
+#: halvings of dt tried when the energy law shows the inertial coupling unstable
+HALVINGS = 3
+
+
+def modes_for(p) -> int:
+    """Nodes per side for ``p.cells_per_coherence`` nodes per ell_c on the box [-L, L): the
+    nearest multiple of 12, which puts the cores x = +-d0/2 = +-L/6 on nodes."""
+    return 12 * max(1, round(p.cells_per_coherence * 2.0 * p.domain_half / 12.0))
+
+
+def step_for(p, n: int) -> float:
+    """The fixed step STEP_PER_RTOL rtol, with inertia times min(1, (h / INERTIAL_H)^2) (module
+    constants), at most dt_max."""
+    dt = STEP_PER_RTOL * p.rtol
+    if p.backflow and p.density > 0:
+        dt *= min(1.0, (2.0 * p.domain_half / n / INERTIAL_H) ** 2)
+    return min(dt, p.dt_max)
+
+
+def solve(p, progress=None):
+    """The pair of a :class:`lcverify.protocol.DefectProblem` with ``boundary="periodic"`` and
+    L = 3 d0 (the box of :func:`pair_grid`): (observables table, cost dict) as the
+    finite-element implementation returns them. ``cells_per_coherence`` is read as Fourier nodes
+    per ell_c (:func:`modes_for`), ``rtol`` sets the fixed step (:func:`step_for`; with inertia
+    the step is halved while the energy law shows the explicit coupling unstable)."""
+    if p.boundary != "periodic":
+        raise ValueError(f"boundary = {p.boundary!r}: the spectral solver has the periodic box only")
+    if abs(p.domain_half - 3.0 * p.d0) > 1e-9 * p.d0:
+        raise ValueError(f"domain_half = {p.domain_half!r}: the spectral box is L = 3 d0 = {3 * p.d0:g}")
+    n = modes_for(p)
+    dt = step_for(p, n)
+    density = p.density if p.backflow else 0.0
+    for attempt in range(HALVINGS + 1):
+        if progress:
+            progress(f"spectral pair d0 = {p.d0:g} ell_c, backflow {p.backflow}: {n}^2 nodes, dt {dt:.4g}")
+        try:
+            out = run_pair(n, dt, p.d0, p.backflow, p.xi, p.viscosity, density, t_end=p.t_end, energy_every=1)
+            break
+        except RuntimeError:
+            if attempt == HALVINGS:
+                raise
+            dt /= 2.0
+    rows = [
+        {
+            "t": r["t"],
+            "x_minus": r["x_minus"],
+            "y_minus": 0.0,
+            "x_plus": r["x_plus"],
+            "y_plus": 0.0,
+            "d": r["d"],
+            "E": r["F"],
+            "dissipation": r["D"],
+        }
+        for r in out["rows"]
+    ]
+    fields = 5 if (p.backflow and density > 0) else 3
+    cost = {
+        "dofs": fields * n * n,
+        "steps": out["steps"],
+        "newton_iterations": 0,
+        "wall_seconds": out["wall_seconds"],
+        "annihilation_time": out["t_ann"],
+        "annihilation_place": out["x_meet"],
+        "dt": dt,
+        "nodes_per_side": n,
+    }
+    return pd.DataFrame(rows), cost

@@ -38,8 +38,17 @@ towards the initial -1/2 position (x_meet < 0); converged in the mesh (annihilat
 5 % between 1 and 2 cells per ell_c); the energy law with flow, E = F_LdG + F_e + F_kin and
 dE/dt + Gamma int H:H + int 2 eta D:D within 1 % (the co-rotation and the nematic stress
 exchange energy between order and flow, so this also checks that they are each other's adjoint).
+The density rho of the momentum balance is a setting (``density``, default 0.1, in units of
+1/(Gamma^2 L1)); 0 is creeping flow.
 
-Cost at level 0 (2 cores): about 4 minutes without flow, 10 with backflow.
+Periodic box (``boundary=periodic``; the scenes ``defect-annihilation-periodic`` and
+``defect-annihilation-backflow-periodic`` have it by default): the run is also judged against
+an independent discretisation of the same problem, the pseudo-spectral solver of
+``reference_solver/spectral``, which the suite runs itself at check time
+(:mod:`lcverify.scenes.nematic.defect_reference`): the reference must be converged over its
+own ladder, then the annihilation time and the times at d = 0.8, 0.5, 0.3 d0 within 1 %, and
+with backflow v_plus / v_minus within 2 % and the meeting point within 0.02 d0. The factor-2
+rate estimate stays a sanity check.
 """
 
 from __future__ import annotations
@@ -54,6 +63,7 @@ from lcverify.energy_budget import ENERGY_CHECKS, budget_verdicts
 from lcverify.protocol import DEFECT_BOUNDARIES, DefectProblem, load
 from lcverify.runs import Cost, Run, Timer
 from lcverify.scenes.base import Scene, Setting
+from lcverify.scenes.nematic import defect_reference
 
 WINDOW = (0.3, 0.8)  # d / d0
 SYMMETRY_TOL = 0.05
@@ -127,9 +137,25 @@ class DefectAnnihilation(Scene):
         ),
         "viscosity": Setting(1.0, "eta (backflow): viscous stress 2 eta D", low=1e-3, high=1e3),
         "xi": Setting(0.6, "flow-alignment parameter xi (backflow)", low=0.0, high=2.0),
+        "density": Setting(
+            0.1,
+            "rho of the momentum balance (backflow), in units of 1/(Gamma^2 L1); 0: creeping flow",
+            low=0.0,
+            high=10.0,
+        ),
     }
+    #: the implementation the periodic box is compared with (never a setting: results cannot
+    #: name the code that judges them)
+    reference = defect_reference.REFERENCE
+
+    def periodic(self, settings) -> bool:
+        return settings["boundary"] == "periodic"
 
     def check_names(self, settings):
+        against = defect_reference.check_names(self.backflow) if self.periodic(settings) else []
+        return self._own_check_names() + against
+
+    def _own_check_names(self):
         if self.backflow:
             return [
                 "annihilation before t_end",
@@ -157,6 +183,7 @@ class DefectAnnihilation(Scene):
             cells_per_coherence=cpc,
             backflow=self.backflow,
             viscosity=settings["viscosity"],
+            density=settings["density"],
             xi=settings["xi"],
             t_end=20.0 * d0**2 / 8.0,
             dt_max=d0**2 / 200.0,
@@ -200,7 +227,14 @@ class DefectAnnihilation(Scene):
                     }
                 )
         finest = runs[("mesh", meshes[-1], 1e-3)]
-        return Run(self.name, level, settings, finest, cost, tables={"ladder": pd.DataFrame(summary)})
+        tables = {"ladder": pd.DataFrame(summary)}
+        if self.periodic(settings):
+            tables["reference"] = defect_reference.ladder_table(self._reference(settings, progress))
+        return Run(self.name, level, settings, finest, cost, tables=tables)
+
+    def _reference(self, settings, progress=None) -> tuple:
+        """The spectral reference's ladder for these settings (run by the suite, once a process)."""
+        return defect_reference.reference_ladder(self._problem(settings, 1.0, 1e-3), self.reference, progress)
 
     def checks(self, run):
         lad = run.tables["ladder"]
@@ -324,6 +358,10 @@ class DefectAnnihilation(Scene):
                     f"{ts.annihilation_time:.5g} ({int(ts.steps)} steps; must be more)",
                 )
             )
+        settings = self.settings_of(run)
+        if self.periodic(settings):
+            judged = defect_reference.pair_figures(run.observables, t_ann, float(fine.annihilation_place), d0)
+            out += defect_reference.verdicts(self, judged, self._reference(settings), d0, self.backflow)
         return out
 
     def report_section(self, run, out_dir):
@@ -340,13 +378,25 @@ class DefectAnnihilation(Scene):
         ax[1].plot(obs.t, obs.d**2, ".-")
         ax[1].set_xlabel("t")
         ax[1].set_ylabel("d^2")
+        periodic = self.periodic(self.settings_of(run))
+        if periodic:
+            ladder = self._reference(self.settings_of(run))
+            defect_reference.overlay(ax, ladder)
         fig.suptitle(self.name, fontsize=10)
         path = scene_figure(fig, out_dir, self.name)
-        return (
+        text = (
             f"## Cores over time\n\n![cores](figures/{path.name})\n\n## Runs\n\n"
             + markdown_table(run.tables["ladder"])
             + "\n"
         )
+        if periodic:
+            text += (
+                "\n## The spectral reference's ladder\n\n(`reference_solver.spectral.defects:solve`, "
+                "run by the suite; the last rung is the reference value)\n\n"
+                + markdown_table(defect_reference.ladder_table(ladder))
+                + "\n"
+            )
+        return text
 
 
 class DefectAnnihilationBackflow(DefectAnnihilation):
@@ -361,4 +411,32 @@ class DefectAnnihilationBackflow(DefectAnnihilation):
     report_settings = {"d0": 6.0}
 
 
-SCENES = [DefectAnnihilation(), DefectAnnihilationBackflow()]
+def _periodic_settings(settings: dict) -> dict:
+    boundary = settings["boundary"]
+    return {**settings, "boundary": Setting("periodic", boundary.doc, choices=boundary.choices)}
+
+
+class DefectAnnihilationPeriodic(DefectAnnihilation):
+    """``defect-annihilation`` on the periodic box, judged against the spectral reference too
+    (:mod:`lcverify.scenes.nematic.defect_reference`)."""
+
+    name = "defect-annihilation-periodic"
+    summary = "the +-1/2 pair (Q alone) on the periodic box against the spectral reference"
+    settings = _periodic_settings(DefectAnnihilation.settings)
+
+
+class DefectAnnihilationBackflowPeriodic(DefectAnnihilationBackflow):
+    """``defect-annihilation-backflow`` on the periodic box, judged against the spectral
+    reference too (:mod:`lcverify.scenes.nematic.defect_reference`)."""
+
+    name = "defect-annihilation-backflow-periodic"
+    summary = "the +-1/2 pair with backflow on the periodic box against the spectral reference"
+    settings = _periodic_settings(DefectAnnihilationBackflow.settings)
+
+
+SCENES = [
+    DefectAnnihilation(),
+    DefectAnnihilationBackflow(),
+    DefectAnnihilationPeriodic(),
+    DefectAnnihilationBackflowPeriodic(),
+]
