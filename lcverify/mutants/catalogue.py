@@ -207,7 +207,7 @@ CATALOGUE: tuple[Mutant, ...] = (
         "lambda = 3 sigma eps / sqrt 2, twice eq. (23): the surface tension twice what is asked",
         (wrap("lcverify.model.parameters:lambda_from_sigma", scaled(2.0)),),
         (MAPPINGS, STATIC, MMS_CHNS),
-        (RETRACT,),
+        (RETRACT, BASELINE, BASELINE_AXI),
     ),
     M(
         "double-well-eps-power",

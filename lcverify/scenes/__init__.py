@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from lcverify.scenes.base import Scene, SettingError, Verdict
 from lcverify.scenes.drops.retraction import SCENES as RETRACTION_SCENES
+from lcverify.scenes.drops.sharp_retraction import SCENES as SHARP_RETRACTION_SCENES
 from lcverify.scenes.drops.static_drop import SCENES as STATIC_DROP_SCENES
 from lcverify.scenes.energy.energy_decay import SCENES as ENERGY_SCENES
 from lcverify.scenes.hard.cases import SCENES as HARD_SCENES
@@ -51,6 +52,7 @@ for _scene in (
     + MMS_CHNS_SCENES
     + MMS_NEMATIC_SCENES
     + RETRACTION_SCENES
+    + SHARP_RETRACTION_SCENES
     + STATIC_DROP_SCENES
     + SATURN_SCENES
     + SHEAR_SCENES

@@ -69,3 +69,8 @@ def deformation(geometry: str, D0: float, viscosity_ratio: float, t):
 def uncertainty(geometry: str, D0: float, viscosity_ratio: float) -> float:
     """The curve's stated error bound: max |D_fine - D_check| of two resolutions."""
     return float(_curve(geometry, D0, viscosity_ratio).uncertainty.max())
+
+
+def largest_error(geometry: str, D0: float, viscosity_ratio: float, t, D) -> float:
+    """max |D - D_sharp| over the times t (each within the tabulated range)."""
+    return float(np.max(np.abs(np.asarray(D, dtype=float) - deformation(geometry, D0, viscosity_ratio, t))))

@@ -99,6 +99,11 @@ RETRACTION_SOLVER = Setting(
 #: the energy law of Cahn-Hilliard-Navier-Stokes (E = F_m + F_kin)
 LAW = "d(F_m + F_kin)/dt = -gamma int |grad mu|^2 - int 2 eta D:D"
 EXTRAPOLATED_CHECK = "decay time extrapolated to cahn -> 0 against theory"
+SHARP_CHECK = "D(t) against the sharp-interface drop (N/N baseline)"
+#: the N/N baseline (eps = 0.08 R, the planar preset's mobility, Re = 0.1) may differ from the
+#: sharp-interface Stokes drop (:mod:`lcverify.theory.sharp_drop`) by this fraction of D0 over its
+#: run: set after the first measurement on the stored runs (1.31 % planar, 2.64 % axisymmetric)
+BASELINE_SHARP_TOL = 0.04
 
 
 #: the cost columns of a rung that add up over its drops
@@ -152,7 +157,12 @@ class Retraction(Scene):
 
     def check_names(self, settings):
         if settings["baseline"] == "paper":
-            return ["D decreases monotonically (N/N baseline)", "drop volume loss", *ENERGY_CHECKS]
+            return [
+                "D decreases monotonically (N/N baseline)",
+                SHARP_CHECK,
+                "drop volume loss",
+                *ENERGY_CHECKS,
+            ]
         names = ["decay time of D against small-deformation theory", "drop volume loss", *ENERGY_CHECKS]
         if settings["rungs"] > len(RATE_ERROR_ORDERS):
             names.append(EXTRAPOLATED_CHECK)
@@ -305,6 +315,25 @@ class Retraction(Scene):
             tables=tables,
         )
 
+    def _sharp_verdict(self, run):
+        """The baseline's D(t) against the sharp-interface Stokes drop of the same D0 and lambda
+        (the sharp curve has no inertia: the baseline's Re = 0.1 is part of the difference)."""
+        settings = self._baseline(self.settings_of(run))
+        D0, ratio = settings["D0"], settings["viscosity_ratio"]
+        if not theory.sharp_drop.available(self.geometry, D0, ratio):
+            return self.verdict(SHARP_CHECK, math.nan, 0.0, BASELINE_SHARP_TOL, False, "no sharp curve")
+        obs = run.observables
+        worst = theory.sharp_drop.largest_error(self.geometry, D0, ratio, obs.t.to_numpy(float), obs.D)
+        return self.verdict(
+            SHARP_CHECK,
+            worst / D0,
+            0.0,
+            BASELINE_SHARP_TOL,
+            worst <= BASELINE_SHARP_TOL * D0,
+            f"max_t |D - D_sharp| = {worst:.3e} ({worst / D0:.2%} of D0) at cahn "
+            f"{run.parameters.get('cahn_used')}, Re {settings['reynolds']:.3g} (the sharp drop: Stokes)",
+        )
+
     def _problem(self, settings, D0, cahn, tau) -> RetractionProblem:
         return RetractionProblem(
             self.geometry,
@@ -378,6 +407,7 @@ class Retraction(Scene):
                     drops,
                     f"D from {obs.D.iloc[0]:.4f} to {obs.D.iloc[-1]:.4f}",
                 ),
+                self._sharp_verdict(run),
                 self.verdict(
                     "drop volume loss", loss, 0.0, VOLUME_TOL, loss <= VOLUME_TOL, "|V(t_end)/V(0) - 1|"
                 ),
