@@ -167,6 +167,26 @@ def cmd_mms_export(args) -> int:
     return 0
 
 
+#: the importers of other codes' native output: name -> "module:function", each taking
+#: (run folders, out_dir, d0=..., time_step=...) and writing a results directory (docs/results_format.md)
+IMPORTERS = {"ludwig": "lcverify.peers.ludwig:import_run"}
+
+
+def cmd_import(args) -> int:
+    import importlib
+
+    module, _, function = IMPORTERS[args.code].partition(":")
+    usable(args.out)
+    run = getattr(importlib.import_module(module), function)(
+        args.run_dirs, args.out, d0=args.d0, time_step=args.time_step or ()
+    )
+    print(
+        f"wrote {args.out}: {run.scene}, {len(run.observables)} rows; judge it with "
+        f"`lcverify check {run.scene} --from {args.out}`"
+    )
+    return 0
+
+
 def cmd_describe(args) -> int:
     from lcverify.describe import describe
 
@@ -307,6 +327,17 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--lang", required=True, help="c, fortran, julia or python")
     ex.add_argument("--out", required=True, help="directory for NAME.<ext>, NAME-values.csv and NAME.md")
     ex.set_defaults(func=cmd_mms_export)
+    im = sub.add_parser("import", help="another code's native output as a results directory")
+    im.add_argument("code", choices=sorted(IMPORTERS), help="the code whose output is read")
+    im.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="its run folders (one per resolution)")
+    im.add_argument("--out", required=True, help="the results directory to write")
+    im.add_argument(
+        "--d0", type=float, default=10.0, help="the pair's initial separation in ell_c (default 10)"
+    )
+    im.add_argument(
+        "--time-step", nargs="*", metavar="RUN_DIR", help="runs of the same lattice with a smaller step"
+    )
+    im.set_defaults(func=cmd_import)
     for name, func, text in (
         ("run", cmd_run, "run a scene and write its files"),
         ("check", cmd_check, "run a scene and judge it"),

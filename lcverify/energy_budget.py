@@ -24,6 +24,8 @@ falls with the time step; eq. (10)'s simplified chemical potential breaks it for
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 
@@ -80,7 +82,12 @@ ENERGY_CHECKS = ("energy never rises", "energy budget closes")
 def budget_verdicts(scene, table: pd.DataFrame, t_from: float, what: str, tol: float = BUDGET_TOL) -> list:
     """The two checks of a run whose model guarantees dE/dt = -D: E_n <= E_{n-1} at every
     recorded step, and the relative residual over t > ``t_from`` within ``tol`` (BUDGET_TOL).
-    ``what``: the law, for the table (e.g. "d(F_m)/dt = -gamma|grad mu|^2 - 2 eta D:D")."""
+    ``what``: the law, for the table (e.g. "d(F_m)/dt = -gamma|grad mu|^2 - 2 eta D:D").
+    Results without the columns E and dissipation fail both, naming what is missing."""
+    missing = [c for c in BUDGET_COLUMNS if c not in table.columns]
+    if missing:
+        note = f"the observables have no column {', '.join(missing)}: the energy law cannot be judged"
+        return [scene.verdict(name, math.nan, 0.0, RISE_TOL, False, note) for name in ENERGY_CHECKS]
     rise = energy_increase(table)
     rel = relative_residual(table, t_from)
     return [

@@ -70,6 +70,17 @@ def test_budget_refuses_tables_it_cannot_judge():
         budget.budget_residual(pd.DataFrame({"t": [0.0, 0.0], "E": [1.0, 0.5], "dissipation": [1, 1]}))
 
 
+def test_results_without_the_energy_columns_fail_both_checks_naming_them():
+    from lcverify.scenes import get
+
+    scene = get("defect-annihilation")
+    table = pd.DataFrame({"t": [0.0, 1.0], "d": [10.0, 9.0]})
+    verdicts = budget.budget_verdicts(scene, table, 0.0, "law")
+    assert [v.check for v in verdicts] == list(budget.ENERGY_CHECKS)
+    assert not any(v.passed for v in verdicts)
+    assert all("E, dissipation" in v.detail for v in verdicts)
+
+
 # --- the energy law in the reference solver's runs ----------------------------------------------
 def _retraction_residual(rtol=1e-3):
     from lcverify.protocol import RetractionProblem
