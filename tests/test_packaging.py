@@ -41,7 +41,23 @@ def test_running_the_reference_without_scikit_fem_is_a_clear_error():
     assert rc in (2, 3) and "skfem" in out and "Traceback" not in out, out
 
 
-def test_describe_every_scene_and_version(capsys):
+def test_describe_every_scene_and_version(capsys, monkeypatch):
+    # describe judges the stored runs; the periodic defect scenes would run their spectral
+    # reference (a minute): it is replayed from the table the stored run keeps, which
+    # tests/test_defect_reference.py recomputes
+    from pathlib import Path
+
+    import pandas as pd
+
+    from lcverify.scenes.nematic import defect_reference
+
+    stored = Path(__file__).resolve().parents[1] / "reports" / "data"
+
+    def replayed(problem, reference=defect_reference.REFERENCE, progress=None):
+        name = "defect-annihilation-backflow-periodic" if problem.backflow else "defect-annihilation-periodic"
+        return defect_reference.ladder_from_table(pd.read_csv(stored / name / "tables" / "reference.csv"))
+
+    monkeypatch.setattr(defect_reference, "reference_ladder", replayed)
     for name in scenes.names():
         assert main(["describe", name]) == 0
         text = capsys.readouterr().out

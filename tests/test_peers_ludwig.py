@@ -3,7 +3,6 @@ its native Q files, and the stored converted results judged by the scenes."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -105,13 +104,7 @@ def test_reader_on_a_raw_snapshot():
 def _stored_ladder(name: str) -> tuple:
     """The suite's spectral reference ladder at the runs' settings, as ``scripts/ludwig_runs.py
     --convert`` stored it (the figures; the rows' tables are not kept)."""
-    table = pd.read_csv(DATA / "reference" / f"{name}.csv")
-    ladder = []
-    for _, r in table.iterrows():
-        figures = {k: float(r[k]) for k in FIGURES}
-        cost = {"steps": int(r.steps), "wall_seconds": float(r.wall_seconds)}
-        ladder.append((r.rung, float(r.nodes_per_coherence), math.nan, figures, cost, None))
-    return tuple(ladder)
+    return defect_reference.ladder_from_table(pd.read_csv(DATA / "reference" / f"{name}.csv"))
 
 
 def _judge(scene, run, replay: bool):

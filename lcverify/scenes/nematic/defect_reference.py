@@ -139,6 +139,20 @@ def ladder_table(ladder: tuple) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def ladder_from_table(table: pd.DataFrame) -> tuple:
+    """A ladder read back from :func:`ladder_table` (figures and cost; the rows' tables are not
+    kept, so :func:`overlay` cannot draw it). For tests that replay a reference the suite
+    computed and stored; the scenes' checks never read one from the results they judge."""
+    names = ("t_ann", "x_meet", *(f"t@{s:g}" for s in SEPARATIONS), "speed_ratio")
+    ladder = []
+    for _, r in table.iterrows():
+        figures = {n: float(r[n]) for n in names}
+        cost = {"steps": int(r["steps"]), "wall_seconds": float(r["wall_seconds"])}
+        rtol = float(r["rtol"]) if "rtol" in r else math.nan
+        ladder.append((r["rung"], float(r["nodes_per_coherence"]), rtol, figures, cost, None))
+    return tuple(ladder)
+
+
 def overlay(ax, ladder: tuple) -> None:
     """The reference value's cores (ax[0]) and d^2 (ax[1]) over time, dotted, on the scene's figure."""
     table = ladder[-1][5]
