@@ -207,22 +207,18 @@ PAIR_COLUMNS = (
 )
 
 
+def pair_figures(r) -> tuple:
+    """t_ann, x_meet and the approach statistics of a run_pair result (nan where it has none)."""
+    return (r["t_ann"], r["x_meet"]) + tuple(
+        r.get(k, math.nan) for k in ("v_plus", "v_minus", "speed_ratio", "slope")
+    )
+
+
 def pair_row(r):
     return (
-        "backflow" if r["backflow"] else "Q alone",
-        r["density"],
-        r["initial"],
-        r["n"],
-        r["dt"],
-        r["t_ann"],
-        r["x_meet"],
-        r.get("v_plus", math.nan),
-        r.get("v_minus", math.nan),
-        r.get("speed_ratio", math.nan),
-        r.get("slope", math.nan),
-        r.get("linearity", math.nan),
-        r["steps"],
-        r["wall_seconds"],
+        ("backflow" if r["backflow"] else "Q alone", r["density"], r["initial"], r["n"], r["dt"])
+        + pair_figures(r)
+        + (r.get("linearity", math.nan), r["steps"], r["wall_seconds"])
     )
 
 
@@ -336,21 +332,7 @@ def fe_table(fe_dir, spectral: dict):
         )
         for r in ladder
     ]
-    lad += [
-        (
-            label,
-            "-",
-            "-",
-            r["steps"],
-            r["t_ann"],
-            r["x_meet"],
-            r.get("v_plus", math.nan),
-            r.get("v_minus", math.nan),
-            r.get("speed_ratio", math.nan),
-            r.get("slope", math.nan),
-        )
-        for label, r in spectral.items()
-    ]
+    lad += [(label, "-", "-", r["steps"]) + pair_figures(r) for label, r in spectral.items()]
     head = (
         "run",
         "cells/ell_c",

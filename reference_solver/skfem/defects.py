@@ -45,6 +45,7 @@ from lcverify.model.parameters import equilibrium_order
 from lcverify.model.terms import Terms
 from lcverify.protocol import DefectProblem
 from reference_solver.common import reduced
+from reference_solver.common.pairs import annihilation, nearest_pair
 from reference_solver.common.probes import zero_crossings
 from reference_solver.skfem import energy
 from reference_solver.skfem.full_model import DYNAMIC, H_WITH_Q, FullModel
@@ -230,9 +231,7 @@ class PairTracker:
                 self.end = t
                 return False
             return True
-        minus = min(cores, key=lambda v: abs(v - self.prev[0]))
-        plus = min(cores, key=lambda v: abs(v - self.prev[1]))
-        self.prev = (minus, plus)
+        minus, plus = self.prev = nearest_pair(cores, self.prev)
         self.rows.append(
             {"t": t, "x_minus": minus, "y_minus": 0.0, "x_plus": plus, "y_plus": 0.0, "d": plus - minus}
             | extra()
@@ -240,16 +239,11 @@ class PairTracker:
         return True
 
     def annihilation(self, table: pd.DataFrame) -> tuple[float, float]:
-        """(time, x) of the annihilation, nan if none: the last interval, where d falls to zero,
-        extrapolated along the final d^2(t) slope; the place is the last midpoint."""
-        if self.end is None or not len(table):
+        """(time, x) of the annihilation, nan if none (:func:`reference_solver.common.pairs.annihilation`)."""
+        if not len(table):
             return math.nan, math.nan
-        last, t_end = table.iloc[-1], self.end
-        if len(table) >= 3:
-            t2, d2 = table.t.values[-3:], table.d.values[-3:] ** 2
-            slope = np.polyfit(t2, d2, 1)[0]
-            t_end = float(last.t - last.d**2 / slope) if slope < 0 else t_end
-        return float(t_end), float((last.x_minus + last.x_plus) / 2)
+        last = table.iloc[-1]
+        return annihilation(table.t.values, table.d.values, last.x_minus, last.x_plus, self.end)
 
     def cost(self, table, dofs, stats, wall_seconds, q_e, bounds: dict, **extra) -> dict:
         """The cost dict of a run (:class:`lcverify.protocol.DefectProblem`)."""

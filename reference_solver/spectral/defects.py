@@ -42,6 +42,7 @@ import pandas as pd
 from scipy.optimize import brentq
 
 from lcverify.scenes.nematic.defect_reference import crossing
+from reference_solver.common.pairs import annihilation, nearest_pair
 from reference_solver.spectral import qtensor as qt
 from reference_solver.spectral.grid import Grid
 from reference_solver.spectral.integrator import integrate
@@ -139,24 +140,18 @@ class PairTracker:
                 self.end = t
                 return False
             return True
-        minus = min(cores, key=lambda v: abs(v - self.prev[0]))
-        plus = min(cores, key=lambda v: abs(v - self.prev[1]))
-        self.prev = (minus, plus)
+        minus, plus = self.prev = nearest_pair(cores, self.prev)
         self.rows.append({"t": t, "x_minus": minus, "x_plus": plus, "d": plus - minus, **(extra or {})})
         return True
 
     def annihilation(self) -> tuple[float, float]:
         """(t_ann, x_meet), nan if the pair did not annihilate."""
-        if self.end is None or not self.rows:
+        if not self.rows:
             return math.nan, math.nan
-        last, t_ann = self.rows[-1], self.end
-        if len(self.rows) >= 3:
-            t3 = np.array([r["t"] for r in self.rows[-3:]])
-            d3 = np.array([r["d"] for r in self.rows[-3:]]) ** 2
-            slope = np.polyfit(t3, d3, 1)[0]
-            if slope < 0:
-                t_ann = float(last["t"] - last["d"] ** 2 / slope)
-        return float(t_ann), 0.5 * (last["x_minus"] + last["x_plus"])
+        t = np.array([r["t"] for r in self.rows])
+        d = np.array([r["d"] for r in self.rows])
+        last = self.rows[-1]
+        return annihilation(t, d, last["x_minus"], last["x_plus"], self.end)
 
 
 def approach(rows: list[dict], d0: float) -> dict:
