@@ -18,8 +18,7 @@ ladder at the finest eps (``boxes``; free-slip walls at domain_half). Checks, on
 * the error falls as eps is refined (at the largest box): the run's largest error below the
   coarser rung's (the observed order is in the detail; the diffuse interface's correction is
   first order in eps, the walls' does not fall with eps);
-* the walls slow the drop: the error falls as the box grows (at the finest eps; a sanity check,
-  a sign that no plausible error is expected to flip);
+* the walls slow the drop: the error falls as the box grows (at the finest eps);
 * the drop's volume and the energy law, as in the retraction scenes.
 
 LARGE_TOL = 1.5 % of D0 was set after the first measurement at lambda = 1
@@ -89,10 +88,7 @@ class LargeRetraction(Scene):
     quick = False
     max_level = 1
     problem_kind = "retraction"
-    sanity_checks = {
-        CHECKS[2]: "a sign: walls slow the drop under any plausible model or discretisation error; "
-        "no planted error was seen to move it",
-    }
+    large_box = 20.0
 
     def check_settings(self, settings):
         cahns = _numbers("cahns", settings["cahns"])
