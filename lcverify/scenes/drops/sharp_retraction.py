@@ -88,7 +88,6 @@ class LargeRetraction(Scene):
     quick = False
     max_level = 1
     problem_kind = "retraction"
-    large_box = 20.0
 
     def check_settings(self, settings):
         cahns = _numbers("cahns", settings["cahns"])
